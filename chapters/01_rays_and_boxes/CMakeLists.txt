@@ -1,0 +1,2 @@
+add_executable(ch01_rays_and_boxes main.cpp)
+target_link_libraries(ch01_rays_and_boxes PRIVATE common)

@@ -1,0 +1,61 @@
+#include "cli.h"
+
+#include <cstdio>
+#include <exception>
+
+#include "parallel_rows.h"
+#include "volume_source.h"
+
+void add_common_options(CLI::App& app, CommonOptions& options, const std::string& chapter) {
+    options.volume = default_volume_spec();
+    options.out = chapter + ".png";
+    app.add_option("--volume", options.volume,
+                   "volume file (.nrrd, .nhdr, NAME_WxHxD_TYPE.raw) or built-in: sphere:N, "
+                   "shepp-logan:N, marschner-lobb:N, ramp:N, box:N, aniso-sphere:N")
+        ->capture_default_str();
+    app.add_option("--out", options.out, "image to write: .png (8-bit) or .exr (float)")
+        ->capture_default_str();
+    app.add_option("--width", options.width, "image width, pixels")
+        ->check(CLI::Range(1, kMaxImageSide))->capture_default_str();
+    app.add_option("--height", options.height, "image height, pixels")
+        ->check(CLI::Range(1, kMaxImageSide))->capture_default_str();
+    app.add_option("--azimuth", options.azimuth_deg, "camera turn about +z, degrees (0 looks from +y)")
+        ->check(CLI::Range(-360.0, 360.0))->capture_default_str();
+    app.add_option("--elevation", options.elevation_deg, "camera lift towards +z, degrees")
+        ->check(CLI::Range(-90.0, 90.0))->capture_default_str();
+    app.add_option("--fov", options.fov_deg, "vertical field of view, degrees")
+        ->check(CLI::Range(1.0, 170.0))->capture_default_str();
+    app.add_option("--distance", options.distance_scale,
+                   "camera distance as a multiple of the fitting distance (< 1 moves in; "
+                   "small values put the camera inside the volume)")
+        ->check(CLI::Range(0.0, 100.0))->capture_default_str();
+    app.add_option("--step", options.step_mm, "ray step, mm (default: half the smallest voxel spacing)")
+        ->check(CLI::PositiveNumber);
+    app.add_option("--threads", options.threads, "worker threads (default: all cores)")
+        ->check(CLI::Range(1, 1024));
+    app.add_option("--frames", options.frames,
+                   "render N timed frames after one warm-up and print one JSON line")
+        ->check(CLI::Range(1, 100000));
+}
+
+int run_chapter(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);   // prints help or "error: ..." and returns CLI11's exit code
+    }
+    try {
+        return body();
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s: error: %s\n", app.get_name().c_str(), e.what());
+        return 1;
+    }
+}
+
+double resolve_step_mm(const CommonOptions& options, double smallest_spacing_mm) {
+    return options.step_mm > 0.0 ? options.step_mm : 0.5 * smallest_spacing_mm;
+}
+
+int resolve_threads(const CommonOptions& options) {
+    return options.threads > 0 ? options.threads : default_thread_count();
+}
