@@ -6,6 +6,7 @@ add_library(common STATIC
   image.cpp
   interrupt.cpp
   phantoms.cpp
+  transfer_function.cpp
   volume.cpp
   volume_file.cpp
   volume_source.cpp

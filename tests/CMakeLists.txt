@@ -23,5 +23,17 @@ vr_add_gtest(test_phantoms LABEL unit SOURCES test_phantoms.cpp)
 vr_add_gtest(test_ray_box LABEL unit SOURCES test_ray_box.cpp)
 vr_add_gtest(test_camera_image LABEL unit SOURCES test_camera_image.cpp)
 
-# Golden images: every golden, its command, tolerance and reason, in one reviewed file.
+vr_add_gtest(test_transfer_function LABEL unit SOURCES test_transfer_function.cpp)
+
+# Golden images: every golden, its command, tolerance and reason, in tests/golden/ (one
+# reviewed place: goldens.cmake and the chNN.cmake files it includes).
 include(${CMAKE_CURRENT_SOURCE_DIR}/golden/goldens.cmake)
+
+# Tests of later chapters and topics live in their own folders (tests/ch02/, tests/gl/, ...).
+file(GLOB test_dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
+list(SORT test_dirs)
+foreach(dir IN LISTS test_dirs)
+  if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/CMakeLists.txt")
+    add_subdirectory("${dir}")
+  endif()
+endforeach()

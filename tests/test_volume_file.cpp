@@ -302,13 +302,13 @@ TEST(VolumeFileErrors, BadEndian) {
 }
 
 TEST(VolumeFileErrors, HeaderLineWithoutColon) {
-    expect_nrrd_error("no_colon.nrrd", "type: uint8\nthis line has no colon\n" + kFields.substr(12),
-                      "header line 3: 'this line has no colon' is not 'field: value'");
+    // Line 1 is the magic, line 2 `type`, line 3 `dimension`.
+    expect_nrrd_error("no_colon.nrrd", replaced(kFields, "dimension: 3\n", "dimension: 3\nno colon here\n"),
+                      "header line 4: 'no colon here' is not 'field: value'");
 }
 
 TEST(VolumeFileErrors, NulByteInHeader) {
-    expect_nrrd_error("nul.nrrd",
-                      "type: uint8\ndimension: 3" + std::string(1, '\0') + "\n" + kFields.substr(25),
+    expect_nrrd_error("nul.nrrd", replaced(kFields, "dimension: 3", std::string("dimension: 3\0", 13)),
                       "NUL byte in header line 3");
 }
 

@@ -50,6 +50,10 @@ function(vr_add_golden name)
   set_tests_properties(golden.${name} PROPERTIES LABELS "golden;${ARG_LABELS}")
 endfunction()
 
+# Each chapter's goldens: tests/golden/chNN.cmake, included in order after chapter 01's below.
+file(GLOB golden_lists "${CMAKE_CURRENT_LIST_DIR}/ch[0-9][0-9].cmake")
+list(SORT golden_lists)
+
 # ---- chapter 01: rays and the slab test ------------------------------------------------------
 vr_add_golden(ch01_ct_length PROGRAM ch01_rays_and_boxes
   ARGS --volume ${CRANIUM_PATH} --width 256 --height 256 --azimuth 30 --elevation 20 --show length
@@ -63,3 +67,7 @@ vr_add_golden(ch01_ct_face_grazing PROGRAM ch01_rays_and_boxes
 vr_add_golden(ch01_inside PROGRAM ch01_rays_and_boxes
   ARGS --volume aniso-sphere:16 --width 128 --height 128 --azimuth 20 --elevation 10 --distance 0.1 --fov 120 --show length
   REASON "default: deterministic CPU float arithmetic")
+
+foreach(list_file IN LISTS golden_lists)
+  include(${list_file})
+endforeach()
