@@ -18,7 +18,7 @@ function(vr_add_gtest name)
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABEL}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
-vr_add_gtest(test_volume_file LABEL unit SOURCES test_volume_file.cpp)
+vr_add_gtest(test_volume_file LABEL unit SOURCES test_volume_file.cpp LIBS ZLIB::ZLIB)
 vr_add_gtest(test_phantoms LABEL unit SOURCES test_phantoms.cpp)
 vr_add_gtest(test_ray_box LABEL unit SOURCES test_ray_box.cpp)
 vr_add_gtest(test_camera_image LABEL unit SOURCES test_camera_image.cpp)
