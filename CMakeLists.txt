@@ -44,3 +44,9 @@ foreach(dir IN LISTS chapter_dirs)
 endforeach()
 
 add_subdirectory(tests)
+
+# libFuzzer targets for the file parsers (fuzz/, docs/hardening.md); clang only: the fuzz preset.
+option(VR_BUILD_FUZZERS "build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(VR_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

@@ -28,7 +28,7 @@ void add_common_options(CLI::App& app, CommonOptions& options, const std::string
     app.add_option("--distance", options.distance_scale,
                    "camera distance as a multiple of the fitting distance (< 1 moves in; "
                    "small values put the camera inside the volume)")
-        ->check(CLI::Range(0.0, 100.0))->capture_default_str();
+        ->check(CLI::Range(0.001, 100.0))->capture_default_str();
     app.add_option("--step", options.step_mm, "ray step, mm (default: half the smallest voxel spacing)")
         ->check(CLI::PositiveNumber);
     app.add_option("--threads", options.threads, "worker threads (default: all cores)")
