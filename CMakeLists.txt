@@ -45,6 +45,12 @@ endforeach()
 
 add_subdirectory(tests)
 
+# Classroom exercises (exercises/, docs/teachers.md): each stub must fail its check, each solution pass.
+option(VR_EXERCISES "build the classroom exercises' checks (ctest -L exercise)" ON)
+if(VR_EXERCISES)
+  add_subdirectory(exercises)
+endif()
+
 # libFuzzer targets for the file parsers (fuzz/, docs/hardening.md); clang only: the fuzz preset.
 option(VR_BUILD_FUZZERS "build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 if(VR_BUILD_FUZZERS)

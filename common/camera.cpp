@@ -12,8 +12,10 @@ Camera orbit_camera(glm::dvec3 bounds_min_mm, glm::dvec3 bounds_max_mm, double a
     const double distance = distance_scale * radius / std::sin(half_fov);
 
     Camera camera;
+    // [exercise:orbit_eye] the camera's place on its orbit (docs/01, "The camera")
     camera.eye_mm = centre + distance * glm::dvec3(-std::sin(a) * std::cos(e),
                                                    std::cos(a) * std::cos(e), std::sin(e));
+    // [/exercise:orbit_eye] stub: camera.eye_mm = centre + glm::dvec3(0.0, distance, 0.0);
     camera.forward = glm::normalize(centre - camera.eye_mm);
     // View-up +z, orthogonalised; looking straight down or up, fall back to +y.
     glm::dvec3 view_up(0.0, 0.0, 1.0);

@@ -43,7 +43,7 @@ inline RayBoxHit intersect_ray_box(glm::vec3 origin, glm::vec3 direction, glm::v
             if (origin[axis] < box_min[axis] || origin[axis] > box_max[axis]) return {};
             continue;                              // inside this slab for every t
         }
-        // Update the interval for this axis's slab (eq. 2).
+        // [exercise:slab_update] update the interval for this axis's slab (docs/01, eq. 1-2)
         const float inv_direction = 1.0f / direction[axis];
         float t_enter = (box_min[axis] - origin[axis]) * inv_direction;
         float t_leave = (box_max[axis] - origin[axis]) * inv_direction;
@@ -52,6 +52,7 @@ inline RayBoxHit intersect_ray_box(glm::vec3 origin, glm::vec3 direction, glm::v
         t_near = t_enter > t_near ? t_enter : t_near;
         t_far = t_leave < t_far ? t_leave : t_far;
         if (t_near > t_far) return {};             // closed box: t_near == t_far still hits
+        // [/exercise:slab_update]
     }
     return {true, t_near, t_far};
 }

@@ -8,7 +8,8 @@ cd "$ROOT"
 # ---- 1. Debian packages (Debian 12) -------------------------------------------------------------
 PACKAGES="build-essential cmake ninja-build pkg-config git zlib1g-dev libgtest-dev libcli11-dev
 libglm-dev libglfw3-dev libosmesa6-dev libgl-dev libopenimageio-dev openimageio-tools
-xvfb xauth python3"
+xvfb xauth python3
+pandoc libjs-mathjax chromium fonts-dejavu-core"
 missing=""
 for p in $PACKAGES; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

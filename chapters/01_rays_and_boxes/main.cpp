@@ -27,6 +27,7 @@ struct Settings {
 // Which face the ray enters through: the axis whose slab it entered last (docs/01, eq. 3).
 // Returns 0..5 for -x, +x, -y, +y, -z, +z, or 6 when the camera is inside the box.
 int entry_face(const Ray& ray, glm::vec3 box_min, glm::vec3 box_max, float t_near) {
+    // [exercise:entry_face] the face whose plane is nearest the entry point
     if (t_near <= 0.0f) return 6;
     const glm::vec3 p = glm::vec3(ray.origin) + t_near * glm::vec3(ray.direction);
     const glm::vec3 extent = box_max - box_min;
@@ -39,6 +40,7 @@ int entry_face(const Ray& ray, glm::vec3 box_min, glm::vec3 box_max, float t_nea
         if (to_max < best_distance) { best_distance = to_max; best = 2 * axis + 1; }
     }
     return best;
+    // [/exercise:entry_face] stub: return 6;
 }
 
 glm::vec4 shade_hit(const Settings& settings, const Ray& ray, const RayBoxHit& hit,
@@ -83,6 +85,7 @@ int main(int argc, char** argv) {
         Image image(common.width, common.height);
         std::vector<int> hits_per_row(common.height);
         auto render = [&] {
+            // [quote:ray_loop] each row in parallel; per pixel: its ray, the box, a colour
             parallel_rows(common.height, threads, [&](int y) {
                 int hits = 0;
                 for (int x = 0; x < common.width; ++x) {
@@ -95,6 +98,7 @@ int main(int argc, char** argv) {
                 }
                 hits_per_row[y] = hits;
             });
+            // [/quote:ray_loop]
         };
 
         const auto t0 = std::chrono::steady_clock::now();
