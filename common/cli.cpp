@@ -39,6 +39,10 @@ void add_common_options(CLI::App& app, CommonOptions& options, const std::string
 }
 
 int run_chapter(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+    // A bad option gets one line, like every other error (CLI11's default adds a second line).
+    app.failure_message([](const CLI::App* failed, const CLI::Error& e) {
+        return failed->get_name() + ": error: " + e.what() + " (--help lists the options)\n";
+    });
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

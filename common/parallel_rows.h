@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -19,7 +20,16 @@ void parallel_rows(int height, int threads, RowFunction&& render_row) {
         for (int y = next_row++; y < height; y = next_row++) render_row(y);
     };
     std::vector<std::thread> pool;
-    for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+    pool.reserve(std::size_t(threads));
+    // A thread that cannot start (a memory or process limit) is not an error: the threads
+    // already running take its rows, and the image is the same (docs/hardening.md).
+    for (int i = 1; i < threads; ++i) {
+        try {
+            pool.emplace_back(worker);
+        } catch (const std::system_error&) {
+            break;
+        }
+    }
     worker();
     for (auto& t : pool) t.join();
 }

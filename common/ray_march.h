@@ -61,15 +61,20 @@ inline RaySteps ray_steps(float length_mm, float step_mm) {
 
 // Visits each step's midpoint in voxel coordinates with the step's length:
 // visit(glm::vec3 p_voxel, float step_length_mm) returns false to stop early.
+// Step k's midpoint is computed, not accumulated (no drift), as entry + (k + 1/2) * step_voxel;
+// k + 1/2 is exact in float, so walking the steps in any order gives the same positions.
+// [quote:march] the steps of one ray: n full steps at their midpoints, then the residual step
 template <class Visit>
 inline void march(const VoxelRay& ray, float step_mm, Visit&& visit) {
     const RaySteps steps = ray_steps(ray.length_mm, step_mm);
-    for (int k = 0; k < steps.full_steps; ++k) {
-        const float t = (float(k) + 0.5f) * step_mm;   // computed, not accumulated: no drift
-        if (!visit(ray.entry_voxel + t * ray.direction_voxel, step_mm)) return;
+    const glm::vec3 step_voxel = step_mm * ray.direction_voxel;   // one full step, voxels
+    float k_half = 0.5f;                                           // k + 1/2
+    for (int k = 0; k < steps.full_steps; ++k, k_half += 1.0f) {
+        if (!visit(ray.entry_voxel + k_half * step_voxel, step_mm)) return;
     }
     if (steps.residual_mm > 0.0f) {
         const float t = float(steps.full_steps) * step_mm + 0.5f * steps.residual_mm;
         visit(ray.entry_voxel + t * ray.direction_voxel, steps.residual_mm);
     }
 }
+// [/quote:march]

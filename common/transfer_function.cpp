@@ -8,15 +8,18 @@
 namespace {
 
 // Piecewise-linear interpolation over points sorted by value, constant beyond the ends.
+// NaN gets the first point (it would otherwise find no upper point).  The fraction is worked out
+// in double: two points 3e38 apart span more than a float holds (docs/hardening.md).
 template <class Point, class Get>
 auto interpolate(const std::vector<Point>& points, float value, Get get) {
-    if (value <= points.front().value) return get(points.front());
+    if (!(value > points.front().value)) return get(points.front());
     if (value >= points.back().value) return get(points.back());
     const auto upper = std::upper_bound(points.begin(), points.end(), value,
                                         [](float v, const Point& p) { return v < p.value; });
     const Point& b = *upper;
     const Point& a = *(upper - 1);
-    const float f = b.value > a.value ? (value - a.value) / (b.value - a.value) : 1.0f;
+    const float f = b.value > a.value
+                        ? float((double(value) - a.value) / (double(b.value) - a.value)) : 1.0f;
     return get(a) + f * (get(b) - get(a));
 }
 
@@ -128,15 +131,26 @@ TransferFunction load_transfer_function(const std::string& preset_or_path) {
 
 TransferTable::TransferTable(const TransferFunction& tf, float step, float lo, float hi, int entries,
                              bool correct_opacity)
-    : value_lo(lo), value_hi(hi > lo ? hi : lo + 1.0f), step_mm(step) {
+    // An empty range (a constant volume) is widened by 1, or by one float step where lo + 1 == lo.
+    : value_lo(lo), value_hi(hi > lo ? hi : std::max(lo + 1.0f, std::nextafter(lo, INFINITY))), step_mm(step) {
+    opacity_corrected = correct_opacity;
     entries = std::max(entries, 2);
     rgba.resize(std::size_t(entries));
+    // In double: value_hi - value_lo may exceed the largest float (docs/hardening.md).
+    const double span = double(value_hi) - double(value_lo);
     for (int i = 0; i < entries; ++i) {
-        const float value = value_lo + (value_hi - value_lo) * float(i) / float(entries - 1);
+        const float value = float(value_lo + span * i / (entries - 1));
         const float alpha_unit = tf.opacity_at(value);
         const float alpha = correct_opacity ? corrected_opacity(alpha_unit, step, tf.unit_distance_mm) : alpha_unit;
         rgba[std::size_t(i)] = glm::vec4(alpha * tf.colour_at(value), alpha);
     }
-    index_scale_ = float(entries - 1) / (value_hi - value_lo);
+    index_scale_ = float((entries - 1) / span);
     last_ = float(entries - 1);
+    // The first entry anything shows through; below entry (first - 1.5) both entries a lookup
+    // interpolates are zero, whatever the rounding of its index.
+    std::size_t first_visible = 0;
+    while (first_visible < rgba.size() && rgba[first_visible] == glm::vec4(0.0f)) ++first_visible;
+    if (first_visible == rgba.size()) invisible_below = INFINITY;   // nothing is visible
+    else if (first_visible > 0)
+        invisible_below = float(value_lo + span * (double(first_visible) - 1.5) / (entries - 1));
 }

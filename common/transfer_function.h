@@ -1,4 +1,4 @@
-// The 1D transfer function: colour and opacity over data values (docs/03_transfer_functions.md).
+// The 1D transfer function: colour and opacity over data values (docs/03_back_to_front.md).
 //
 // Colour and opacity are separate piecewise-linear functions of the value, each given by points
 // (value, ...) in increasing order and held constant beyond its first and last point, as VTK's
@@ -15,6 +15,7 @@
 //     colour  VALUE R G B          R, G, B in [0, 1]
 #pragma once
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -55,6 +56,12 @@ TransferFunction parse_transfer_function(const std::string& text, const std::str
 struct TransferTable {
     float value_lo = 0.0f, value_hi = 1.0f;
     float step_mm = 1.0f;
+    bool opacity_corrected = true; // false: the entries hold the uncorrected opacity per unit
+    // lookup(v) is exactly (0, 0, 0, 0) for every v < invisible_below (half an entry below the
+    // last all-zero entry before the first visible one, a margin far above the rounding of the
+    // index): such a sample changes nothing when composited, so chapters skip its lookup.
+    // -infinity when the first entry is already visible.
+    float invisible_below = -INFINITY;
     std::vector<glm::vec4> rgba;   // premultiplied colour and opacity for one step
 
     TransferTable() = default;
@@ -68,6 +75,17 @@ struct TransferTable {
         const int j = i + 1 < int(rgba.size()) ? i + 1 : i;
         const float f = clamped - float(i);
         return rgba[std::size_t(i)] + f * (rgba[std::size_t(j)] - rgba[std::size_t(i)]);
+    }
+
+    // The entry for a step of `length_mm` instead of step_mm: the residual last step of a ray
+    // (docs/03, "The transfer function and the step").  Its opacity comes from the step's,
+    // 1 - (1 - alpha_s)^(length / step), the same correction as eq. 3, and its colour is scaled
+    // with it (associated colour, accuracy.md section 4).  Uncorrected tables return the entry.
+    glm::vec4 lookup_for_length(float value, float length_mm) const {
+        const glm::vec4 entry = lookup(value);
+        if (!opacity_corrected || !(entry.a > 0.0f) || entry.a >= 1.0f) return entry;
+        const float alpha = -std::expm1(std::log1p(-entry.a) * (length_mm / step_mm));
+        return glm::vec4(glm::vec3(entry) * (alpha / entry.a), alpha);
     }
 
 private:

@@ -143,17 +143,21 @@ std::ifstream open_binary(const std::string& path) {
 
 // ---- reading the voxel data ---------------------------------------------------------------------
 
-// Raw data: exactly out.size() bytes must remain from the stream's position to its end.
-void read_raw_data(const std::string& path, std::istream& in, std::vector<unsigned char>& out) {
+// Raw data: exactly `bytes` bytes must remain from the stream's position to its end.  Checked
+// before allocating too, so a short file that claims a large volume allocates nothing.
+void check_raw_length(const std::string& path, std::istream& in, std::uint64_t bytes) {
     const std::streamoff start = in.tellg();
     in.seekg(0, std::ios::end);
     const std::streamoff end = in.tellg();
     in.seekg(start);
     const std::uint64_t available = end > start ? std::uint64_t(end - start) : 0;
-    const std::string counts =
-        ": " + std::to_string(available) + " bytes, expected " + std::to_string(out.size());
-    if (available < out.size()) fail(path, "data shorter than sizes x type" + counts);
-    if (available > out.size()) fail(path, "data longer than sizes x type" + counts);
+    const std::string counts = ": " + std::to_string(available) + " bytes, expected " + std::to_string(bytes);
+    if (available < bytes) fail(path, "data shorter than sizes x type" + counts);
+    if (available > bytes) fail(path, "data longer than sizes x type" + counts);
+}
+
+void read_raw_data(const std::string& path, std::istream& in, std::vector<unsigned char>& out) {
+    check_raw_length(path, in, out.size());
     if (!in.read(reinterpret_cast<char*>(out.data()), std::streamsize(out.size())))
         fail(path, "read error after " + std::to_string(in.gcount()) + " bytes");
 }
@@ -297,12 +301,36 @@ std::vector<std::string> three_words(const std::string& path, const std::string&
     return words;
 }
 
+// The box runs from the first voxel centre to the last (volume.h): one voxel along an axis
+// would make it flat, and a flat box leaves the camera nothing to frame (docs/hardening.md).
+void check_at_least_two(const std::string& path, glm::ivec3 dims) {
+    for (int a = 0; a < 3; ++a)
+        if (dims[a] < 2)
+            fail(path, "sizes: " + std::to_string(dims[a]) + " voxel along axis " + std::to_string(a + 1) +
+                           "; at least 2 are needed (the box runs between the first and last voxel centres)");
+}
+
 glm::ivec3 parse_sizes(const std::string& path, const std::string& text) {
     const std::vector<std::string> words = three_words(path, "sizes", text);
     glm::ivec3 dims;
     for (int a = 0; a < 3; ++a)
         dims[a] = int(parse_count(path, "sizes", words[a], std::numeric_limits<int>::max()));
+    check_at_least_two(path, dims);
     return dims;
+}
+
+// Spacings the renderer's float geometry can hold: below 1e-6 mm the box collapses to 0 in
+// float, above 1e6 mm its corners overflow (docs/hardening.md).
+constexpr double kMinSpacingMm = 1e-6, kMaxSpacingMm = 1e6;
+
+void check_spacing_range(const std::string& path, glm::dvec3 spacing) {
+    for (int a = 0; a < 3; ++a)
+        if (spacing[a] < kMinSpacingMm || spacing[a] > kMaxSpacingMm) {
+            char text[160];
+            std::snprintf(text, sizeof text, "spacing %g mm along axis %d is outside [%g, %g] mm", spacing[a],
+                          a + 1, kMinSpacingMm, kMaxSpacingMm);
+            fail(path, text);
+        }
 }
 
 glm::dvec3 parse_spacings(const std::string& path, const std::string& text) {
@@ -382,6 +410,7 @@ NrrdInfo interpret_header(const std::string& path, const Fields& f) {
         fail(path, "both 'spacings' and 'space directions' given");
     if (f.count("spacings")) info.spacing = parse_spacings(path, f.at("spacings"));
     if (f.count("spacedirections")) info.spacing = parse_space_directions(path, f.at("spacedirections"));
+    check_spacing_range(path, info.spacing);
     if (f.count("kinds")) check_kinds(path, f.at("kinds"));
     // Step 3: how the bytes are stored.  Without `endian`, little-endian.
     const std::string encoding = lowercase(required(path, f, "encoding"));
@@ -439,6 +468,7 @@ Volume read_nrrd(const std::string& path, std::ifstream& in, const VolumeLimits&
     volume.dims = info.dims;
     volume.spacing_mm = info.spacing;
     volume.type = info.type;
+    if (!info.gzip) check_raw_length(where, *data, bytes);
     allocate(path, volume, bytes);
     if (info.gzip) read_gzip_data(where, *data, volume.bytes);
     else read_raw_data(where, *data, volume.bytes);
@@ -476,6 +506,7 @@ Volume read_raw_by_name(const std::string& path, std::ifstream& in, const Volume
     // Step 3: the file must hold exactly that many bytes, little-endian, 1 mm apart.
     Volume volume;
     volume.dims = glm::ivec3(int(d[0]), int(d[1]), int(d[2]));
+    check_at_least_two(path, volume.dims);
     volume.type = types.at(type_name);
     volume.spacing_mm = glm::dvec3(1.0);
     const std::uint64_t bytes = checked_data_bytes(path, volume.dims, volume.type, limits);

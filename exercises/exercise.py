@@ -140,8 +140,10 @@ def self_test(root, chapter):
                 again = stub_lines(again, name, chapter, rel)
             if again != student:
                 failures.append(f"{rel}: stubbing the student version again changes it")
+        # The pages a student reads up to this chapter must not give the answer away.  Later
+        # chapters may translate the same code (chapter 07's GLSL slab test mirrors chapter 01).
         pages = [os.path.join(out, "docs", p) for p in sorted(os.listdir(os.path.join(out, "docs")))
-                 if p.endswith(".md")]
+                 if p.endswith(".md") and not (p[:2].isdigit() and int(p[:2]) > int(chapter))]
         for _, _, name, rel in exercises:
             original = open(os.path.join(root, rel), encoding="utf-8").read().split("\n")
             start = next(i for i, l in enumerate(original) if marker("", name).match(l))

@@ -1,0 +1,270 @@
+// Chapter 06: making it fast (docs/06_making_it_fast.md).
+//
+// Chapter 04's image, computed faster (and chapter 02's MIP, --ray max):
+//  * empty-space skipping: the volume is cut into macro cells with their value ranges
+//    (common/macro_cells.h); a ray walks them and leaves out, without reading them, the samples
+//    of cells that cannot change its pixel: for composite, where the transfer function is zero
+//    over the whole range; for MIP, where no value exceeds the maximum so far (docs/06, eq. 1-2);
+//    across boxes of such cells it leaps (eq. 3).  No sample moves, so the image is chapter
+//    04's bit for bit (chapter 05's with --jitter off, for MIP);
+//  * early ray termination, as in chapter 04; for MIP, once the maximum reaches white;
+//  * threads on tiles of 8 x 8 pixels instead of rows, for the cache.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "camera.h"
+#include "cli.h"
+#include "frame_timer.h"
+#include "grey_window.h"
+#include "image.h"
+#include "macro_cells.h"
+#include "parallel_rows.h"
+#include "ray_march.h"
+#include "sampler.h"
+#include "transfer_function.h"
+#include "volume_source.h"
+
+// ---- settings -------------------------------------------------------------------------------
+struct Settings {
+    CommonOptions common;                  // --volume, --out, --width, ... (common/cli.h)
+    std::string interpolation = "linear";  // nearest | linear (docs/02, "Reconstruction")
+    std::string ray = "composite";         // composite (docs/03, eq. 4) | max (docs/02, eq. 3)
+    std::string tf;                        // preset or .tf file; "" = auto
+    bool opacity_correction = true;        // --no-opacity-correction: alpha_tf for every step
+    float ert_epsilon = 1.0f / 512.0f;     // stop at A' >= 1 - epsilon; 0: never (docs/04, eq. 5)
+    std::string skip = "leap";             // leap: cells, and leaps across empty boxes | cells | off
+    int cell_voxels = 4;                   // macro cell side, voxels (docs/06, "Cell size")
+    std::string tiles = "on";              // on: threads take 8 x 8 tiles | off: rows, as chapter 04
+    int tile_pixels = 8;                   // tile side, pixels
+    std::string window;                    // --ray max: "LO,HI" shown black and white; "" = auto
+};
+
+// The transfer function: ct-bone (the benchmark's) on the CT (int16, Hounsfield units), and
+// data/tf/phantom.tf, made for values in [0, 1], on anything else.
+std::string resolve_tf(const std::string& option, const Volume& volume) {
+    if (!option.empty()) return option;
+    return volume.type == VoxelType::int16 ? "ct-bone" : VR_TF_DIR "/phantom.tf";
+}
+
+// What one ray needs besides its own geometry.
+struct RayContext {
+    float step_mm;                 // the full step, mm
+    const TransferTable* table;    // (alpha_s c, alpha_s) per value for one full step (docs/03, eq. 3)
+    float opaque_alpha;            // 1 - epsilon: stop there; +infinity without termination
+    const MacroCells* cells;       // value range per macro cell (common/macro_cells.h)
+    const std::vector<std::uint8_t>& visible;   // per macro cell: the table shows some value in it
+    const std::vector<std::uint8_t>* distance;  // per cell: cells to the nearest one to sample; or none
+    bool skip;                     // false: no cell is skipped (for comparison)
+    GreyWindow window;             // --ray max: black and white
+};
+
+// ---- front-to-back compositing over the cells that can show (docs/06, eq. 1) --------------------
+// Chapter 04's samples at the same positions, numbered (MarchSamples, common/macro_cells.h).
+// march_skipping walks the macro cells along the ray and hands over only the samples of cells
+// whose value range the transfer function shows; the others would each add (0, 0, 0, 0).
+// [quote:skipping_loop] chapter 04's loop, over the samples of the cells that can show
+template <class Sample>
+glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, Sample&& sample, int& samples) {
+    glm::vec4 in_front(0.0f);                   // nothing in front yet
+    samples = 0;
+    const MarchSamples steps(ray, context.step_mm);   // march()'s samples, by number
+    march_skipping(*context.cells, steps, [&](std::size_t cell) { return context.skip && !context.visible[cell]; },
+                   [&](int k_begin, int k_end) {
+        for (int k = k_begin; k < k_end; ++k) {
+            const float value = sample(steps.position(k));
+            ++samples;
+            if (value < context.table->invisible_below) continue;   // transparent: nothing to add (docs/03)
+            const glm::vec4 sample_rgba = k < steps.steps.full_steps ? context.table->lookup(value)
+                                                                     : context.table->lookup_for_length(value, steps.length_mm(k));
+            in_front += (1.0f - in_front.a) * sample_rgba;   // "under" (docs/04, eq. 2)
+            if (!(in_front.a < context.opaque_alpha)) return false;   // early ray termination (docs/04, eq. 5)
+        }
+        return true;
+    }, context.distance);
+    return in_front;
+}
+// [/quote:skipping_loop]
+
+// ---- maximum intensity projection over the cells that can raise it (docs/06, eq. 2) --------------
+// The pixel is the grey of the largest value, clamped to the window: a cell whose largest value
+// is no more than the maximum so far, or than the window's black, cannot change it; once the
+// maximum reaches the window's white, nothing can.
+template <class Sample>
+float cast_max(const RayContext& context, const VoxelRay& ray, Sample&& sample, int& samples) {
+    float max_value = -INFINITY;
+    samples = 0;
+    const MarchSamples steps(ray, context.step_mm);
+    const std::vector<float>& cell_max = context.cells->value_max;
+    march_skipping(*context.cells, steps, [&](std::size_t cell) {
+        return context.skip && rounded_up(cell_max[cell]) <= std::max(max_value, context.window.lo);
+    }, [&](int k_begin, int k_end) {
+        for (int k = k_begin; k < k_end; ++k, ++samples) max_value = std::max(max_value, sample(steps.position(k)));
+        return !(context.skip && max_value >= context.window.hi);   // white: the pixel is final
+    }, context.distance);
+    return max_value;
+}
+
+// ---- tiles (docs/06, "Tiles") ---------------------------------------------------------------------
+// Threads take the next free tile of tile x tile pixels from a shared counter: the rays of a tile
+// are close together in the volume, so they reuse the voxels each other brought into the cache.
+// Each pixel is computed by one thread from the same inputs: the image is the same for any count.
+template <class PixelFunction>
+void parallel_tiles(int width, int height, int tile, int threads, PixelFunction&& render_pixel) {
+    const int tiles_x = (width + tile - 1) / tile, tiles = tiles_x * ((height + tile - 1) / tile);
+    parallel_rows(tiles, threads, [&](int t) {   // "rows" of the tile list: one tile per task
+        const int x0 = (t % tiles_x) * tile, y0 = (t / tiles_x) * tile;
+        for (int y = y0; y < std::min(y0 + tile, height); ++y)
+            for (int x = x0; x < std::min(x0 + tile, width); ++x) render_pixel(x, y);
+    });
+}
+
+
+int main(int argc, char** argv) {
+    Settings settings;
+    CLI::App app{"Chapter 06: chapter 04's image, faster: empty-space skipping, early termination, tiles.",
+                 "ch06_making_it_fast"};
+    add_common_options(app, settings.common, "ch06_making_it_fast");
+    app.add_option("--interp", settings.interpolation, "reconstruction between voxel centres")
+        ->check(CLI::IsMember({"nearest", "linear"}))->capture_default_str();
+    app.add_option("--ray", settings.ray, "ray function: composite (emission-absorption, front to back) "
+                   "or max (maximum intensity projection, grey --window)")
+        ->check(CLI::IsMember({"composite", "max"}))->capture_default_str();
+    app.add_option("--tf", settings.tf,
+                   "transfer function: a preset (ct-bone, grey) or a .tf file (default: ct-bone on "
+                   "int16 data such as the CT; data/tf/phantom.tf otherwise)");
+    app.add_flag("--no-opacity-correction{false}", settings.opacity_correction,
+                 "use the transfer function's opacity for every step, whatever its length (wrong: "
+                 "the picture then changes with --step; for comparison)");
+    app.add_option("--ert", settings.ert_epsilon,
+                   "early ray termination: stop a ray once its opacity reaches 1 - EPS; the pixel then "
+                   "differs by at most EPS times the brightest colour (default 1/512: below half an "
+                   "8-bit level); 0: never stop early")
+        ->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
+
+    app.add_option("--skip", settings.skip, "empty-space skipping (the image is the same): leap: cells, and "
+                   "leaps across boxes of empty cells; cells: cell by cell; off: every sample")
+        ->check(CLI::IsMember({"leap", "cells", "off"}))->capture_default_str();
+    app.add_option("--cell", settings.cell_voxels, "macro cell side, voxels")->check(CLI::Range(1, 256))->capture_default_str();
+    app.add_option("--tiles", settings.tiles, "on: threads take tiles of 8 x 8 pixels; off: rows (chapter 04)")
+        ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
+    app.add_option("--window", settings.window,
+                   "--ray max: LO,HI, the data values shown black and white (default: 0,2000 on int16 "
+                   "data such as the CT; the volume's value range otherwise)");
+
+    return run_chapter(app, argc, argv, [&] {
+        const CommonOptions& common = settings.common;
+
+        // ---- the volume, the transfer function and the step ------------------------------------
+        const Volume volume = open_volume(common.volume);
+        const TransferFunction tf = load_transfer_function(resolve_tf(settings.tf, volume));
+        const double smallest_spacing = std::min({volume.spacing_mm.x, volume.spacing_mm.y, volume.spacing_mm.z});
+        const float step_mm = float(resolve_step_mm(common, smallest_spacing));
+        // Tabulated over the volume's values for this step: opacity corrected (eq. 3), colour
+        // premultiplied.  Samples never leave [value_min, value_max]: interpolation only averages.
+        const TransferTable table(tf, step_mm, volume.value_min, volume.value_max, 4096, settings.opacity_correction);
+        // The largest voxel of each cell, made once, for skipping invisible cells (eq. 6).
+        // The macro cells; which of them this table shows (docs/06, eq. 1), or, for MIP, which can
+        // rise above black; and each cell's distance to the nearest of those, for leaping (eq. 3).
+        const bool mip = settings.ray == "max";
+        const MacroCells cells(volume, settings.cell_voxels);
+        const std::vector<std::uint8_t> visible = visible_cells(cells, table);
+        const GreyWindow window = resolve_grey_window(settings.window, volume);
+        std::vector<std::uint8_t> sampled = visible;
+        if (mip)
+            for (std::size_t c = 0; c < cells.count(); ++c) sampled[c] = rounded_up(cells.value_max[c]) > window.lo;
+        const std::vector<std::uint8_t> distance = empty_distance(cells, sampled);
+        const RayContext context{step_mm, &table,
+                                 settings.ert_epsilon > 0.0f ? 1.0f - settings.ert_epsilon : INFINITY,
+                                 &cells, visible, settings.skip == "leap" ? &distance : nullptr,
+                                 settings.skip != "off", window};
+
+        // ---- the camera -----------------------------------------------------------------------
+        const Camera camera = orbit_camera(volume.bounds_min_mm(), volume.bounds_max_mm(),
+                                           common.azimuth_deg, common.elevation_deg, common.fov_deg,
+                                           common.width, common.height, common.distance_scale);
+        const int threads = resolve_threads(common);
+
+        // ---- one ray per pixel, tile by tile, skipping what cannot show (docs/06) -------------
+        // The loop is compiled once per voxel type and reconstruction (visit_voxels), so the
+        // per-sample code has no switch and no virtual call.
+        Image image(common.width, common.height);
+        std::vector<std::uint32_t> samples_per_pixel(image.rgba.size());
+        std::vector<std::uint32_t> steps_per_pixel(image.rgba.size());   // what no termination would take
+        auto render_with = [&](auto&& sample) {
+            auto render_pixel = [&](int x, int y) {
+                const Ray world_ray = camera.ray_through_pixel(x, y);
+                const VoxelRay ray = voxel_ray(volume, world_ray);   // entry, direction, length
+                glm::vec4 pixel(0.0f);                               // background: black
+                int samples = 0;
+                if (ray.hit && mip) {
+                    const float value = cast_max(context, ray, sample, samples);
+                    if (ray.length_mm > 0.0f) pixel = glm::vec4(glm::vec3(window.grey(value)), 1.0f);   // has steps
+                } else if (ray.hit) {
+                    pixel = cast_ray(context, ray, sample, samples);
+                }
+                image.at(x, y) = pixel;
+                const std::size_t i = std::size_t(y) * std::size_t(common.width) + std::size_t(x);
+                samples_per_pixel[i] = std::uint32_t(samples);
+                const RaySteps steps = ray_steps(ray.hit ? ray.length_mm : 0.0f, step_mm);   // full ones and the residual
+                steps_per_pixel[i] = std::uint32_t(steps.full_steps) + (steps.residual_mm > 0.0f ? 1u : 0u);
+            };
+            if (settings.tiles == "on")
+                parallel_tiles(common.width, common.height, settings.tile_pixels, threads, render_pixel);
+            else
+                parallel_rows(common.height, threads, [&](int y) {
+                    for (int x = 0; x < common.width; ++x) render_pixel(x, y);
+                });
+        };
+        auto render = [&] {
+            visit_voxels(volume, [&](const auto* voxels) {
+                const VoxelGrid grid(volume, voxels);
+                if (settings.interpolation == "linear")
+                    render_with([&](glm::vec3 p) { return grid.linear_in_box(p); });
+                else
+                    render_with([&](glm::vec3 p) { return grid.nearest(p); });
+            });
+        };
+
+        const auto t0 = std::chrono::steady_clock::now();
+        FrameStats stats;
+        if (common.frames > 0) stats = time_frames(common.frames, render);
+        else render();
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        std::uint64_t samples = 0, samples_without_ert = 0;
+        for (std::uint32_t s : samples_per_pixel) samples += s;
+        for (std::uint32_t s : steps_per_pixel) samples_without_ert += s;
+        const double ert_speedup = samples > 0 ? double(samples_without_ert) / double(samples) : 1.0;
+
+        // ---- write the image ------------------------------------------------------------------
+        write_image(image, common.out);
+        if (common.frames > 0) {
+            const double ms_per_frame = stats.median_ms > 0.0 ? stats.median_ms : 1e-9;
+            std::printf("%s\n", frames_json("06_making_it_fast", common.width, common.height, step_mm, threads,
+                                            stats, samples,
+                                            {{"tf", json_string(tf.name)},
+                                             {"interp", json_string(settings.interpolation)},
+                                             {"opacity_correction", settings.opacity_correction ? "true" : "false"},
+                                             {"ert_epsilon", std::to_string(settings.ert_epsilon)},
+                                             {"ray", json_string(settings.ray)},
+                                             {"skip", json_string(settings.skip)},
+                                             {"cell_voxels", std::to_string(settings.cell_voxels)},
+                                             {"tiles", json_string(settings.tiles)},
+                                             {"samples_without_ert", std::to_string(samples_without_ert)},
+                                             {"ert_sample_ratio", std::to_string(ert_speedup)},
+                                             {"msamples_per_s", std::to_string(1e-3 * double(samples) / ms_per_frame)}})
+                                    .c_str());
+        } else {
+            std::printf("ch06: %s, %d x %d rays, step %.4g mm, --ray %s --tf %s --interp %s%s --ert %g --skip %s "
+                        "--cell %d --tiles %s: %llu samples (%llu steps: %.2fx fewer), %.1f ms -> %s\n",
+                        volume.name.c_str(), common.width, common.height, step_mm, settings.ray.c_str(), tf.name.c_str(),
+                        settings.interpolation.c_str(), settings.opacity_correction ? "" : " --no-opacity-correction",
+                        settings.ert_epsilon, settings.skip.c_str(), settings.cell_voxels, settings.tiles.c_str(),
+                        (unsigned long long)samples, (unsigned long long)samples_without_ert,
+                        ert_speedup, ms, common.out.c_str());
+        }
+        return 0;
+    });
+}

@@ -1,0 +1,281 @@
+// Empty-space skipping with a grid of macro cells (docs/06_making_it_fast.md, "Skipping empty
+// space").
+//
+// 1. The volume is cut into cells of B^3 voxels.  In voxel coordinates cell c spans [B c, B (c+1))
+//    on each axis.  Each cell stores the smallest and largest value over the voxels a sample
+//    inside it can read: voxels B c ... B (c + 1) (trilinear reads floor(p) and floor(p) + 1: the
+//    +1 border), and for the last cell, which may hold only the last layer, the layer before it
+//    too (VoxelGrid keeps i0 + 1 inside the volume).  Every value a sample in the cell can take,
+//    nearest or trilinear, lies in [min, max].
+// 2. For compositing, a cell is visible when the transfer-function table has a non-zero entry
+//    anywhere over [min, max] (a prefix count over the table: O(1) per cell).  An invisible
+//    cell's samples would all look up exactly (0, 0, 0, 0) and change nothing, so skipping them
+//    leaves the image bit for bit as it was.
+// 3. A 3D DDA (Amanatides and Woo 1987) walks the cells a ray crosses, in order, with each cell's
+//    interval [t_enter, t_exit] in mm from the ray's entry point, the t of march().  The ray keeps
+//    chapter 04's samples; skipping a cell leaves out the samples whose t falls in its interval,
+//    it never moves one.  Rounding can put a sample near a face on the other side of it, so the
+//    skipped run is trimmed until its first and last samples' own positions lie in the cell:
+//    positions are monotone along each axis, so then every sample between does too.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "ray_march.h"
+#include "transfer_function.h"
+#include "volume.h"
+
+struct MacroCells {
+    int cell_voxels = 4;              // B: voxels along each side of a cell
+    glm::ivec3 dims{0};               // cells along x, y, z: (voxel dims - 1) / B + 1
+    std::vector<float> value_min;     // per cell, over the voxels its samples can read (step 1)
+    std::vector<float> value_max;
+
+    MacroCells() = default;
+    MacroCells(const Volume& volume, int cell_side_voxels = 4)
+        : cell_voxels(std::max(cell_side_voxels, 1)), dims((volume.dims - 1) / cell_voxels + 1) {
+        const std::size_t count = std::size_t(dims.x) * std::size_t(dims.y) * std::size_t(dims.z);
+        value_min.assign(count, 0.0f);
+        value_max.assign(count, 0.0f);
+        visit_voxels(volume, [&](const auto* voxels) {
+            for (int cz = 0; cz < dims.z; ++cz)
+                for (int cy = 0; cy < dims.y; ++cy)
+                    for (int cx = 0; cx < dims.x; ++cx) {
+                        const glm::ivec3 c(cx, cy, cz);
+                        const glm::ivec3 lo = glm::max(glm::min(c * cell_voxels, volume.dims - 2), glm::ivec3(0));
+                        const glm::ivec3 hi = glm::min((c + 1) * cell_voxels, volume.dims - 1);
+                        float v_min = INFINITY, v_max = -INFINITY;
+                        for (int k = lo.z; k <= hi.z; ++k)
+                            for (int j = lo.y; j <= hi.y; ++j)
+                                for (int i = lo.x; i <= hi.x; ++i) {
+                                    const float v = float(voxels[volume.index(i, j, k)]);
+                                    v_min = std::min(v_min, v);
+                                    v_max = std::max(v_max, v);
+                                }
+                        value_min[index(c)] = v_min;
+                        value_max[index(c)] = v_max;
+                    }
+        });
+    }
+
+    std::size_t index(glm::ivec3 c) const {
+        return std::size_t(c.x) + std::size_t(dims.x) * (std::size_t(c.y) + std::size_t(dims.y) * std::size_t(c.z));
+    }
+    std::size_t count() const { return value_min.size(); }
+};
+
+// Step 2: which cells a composite ray must sample, for one transfer-function table.  The table's
+// lookup reads entries int(u) and int(u) + 1 for u = (v - lo) (N - 1) / (hi - lo); over [min, max]
+// that is entries int(u(min)) ... int(u(max)) + 1, widened by one more on each side against a
+// trilinear value rounding an ulp past its corners.
+inline std::vector<std::uint8_t> visible_cells(const MacroCells& cells, const TransferTable& table) {
+    const int n = int(table.rgba.size());
+    std::vector<int> nonzero_before(std::size_t(n) + 1, 0);   // prefix count of non-zero entries
+    for (int i = 0; i < n; ++i)
+        nonzero_before[std::size_t(i) + 1] =
+            nonzero_before[std::size_t(i)] + (table.rgba[std::size_t(i)] != glm::vec4(0.0f));
+    const float index_scale = float(n - 1) / (table.value_hi - table.value_lo);   // as lookup()
+    auto entry = [&](float value) {
+        const float u = std::clamp((value - table.value_lo) * index_scale, 0.0f, float(n - 1));
+        return int(u);
+    };
+    std::vector<std::uint8_t> visible(cells.count());
+    for (std::size_t c = 0; c < cells.count(); ++c) {
+        const int first = std::max(entry(cells.value_min[c]) - 1, 0);
+        const int last = std::min(entry(cells.value_max[c]) + 2, n - 1);
+        visible[c] = nonzero_before[std::size_t(last) + 1] - nonzero_before[std::size_t(first)] > 0;
+    }
+    return visible;
+}
+
+// An upper bound of any trilinear value computed in float from corners at most `v`: the lerps
+// can round a few ulps past their largest corner (16 ulps of margin).
+inline float rounded_up(float v) { return v + std::fabs(v) * 1e-6f + 1e-30f; }
+
+// Step 3, the DDA, set up once per ray (the reciprocals, so that restarting after a leap costs
+// no division): walk(t_start, visit) calls visit(cell, index, t_enter_mm, t_exit_mm) for each
+// cell the ray crosses from t = t_start on (its coordinates and its index in value_min /
+// value_max), front to back, the intervals joining without gaps up to ray.length_mm.  visit
+// returns false to stop.
+struct CellWalk {
+    const MacroCells& cells;
+    const VoxelRay& ray;
+    float side, per_side;          // B and 1 / B, voxels
+    glm::vec3 per_direction;       // 1 / direction_voxel per axis (infinite where it is 0)
+    glm::ivec3 step;               // +1, -1 or 0 per axis
+    glm::vec3 t_delta;             // t across one cell per axis
+
+    CellWalk(const MacroCells& grid, const VoxelRay& r)
+        : cells(grid), ray(r), side(float(grid.cell_voxels)), per_side(1.0f / float(grid.cell_voxels)) {
+        for (int axis = 0; axis < 3; ++axis) {
+            const float d = ray.direction_voxel[axis];
+            per_direction[axis] = d != 0.0f ? 1.0f / d : INFINITY;   // parallel: no face is ever crossed
+            step[axis] = d > 0.0f ? 1 : (d < 0.0f ? -1 : 0);
+            t_delta[axis] = d != 0.0f ? side * std::fabs(per_direction[axis]) : INFINITY;
+        }
+    }
+
+    template <class Visit>
+    void walk(float t_start, Visit&& visit) const {
+        glm::ivec3 c;
+        glm::vec3 t_next;   // t of the next cell face per axis
+        for (int axis = 0; axis < 3; ++axis) {
+            const float p = ray.entry_voxel[axis], d = ray.direction_voxel[axis];
+            c[axis] = std::clamp(int(std::floor((p + t_start * d) * per_side)), 0, cells.dims[axis] - 1);
+            t_next[axis] = step[axis] == 0 ? INFINITY
+                                           : (float(c[axis] + (step[axis] > 0)) * side - p) * per_direction[axis];
+        }
+        float t_enter = t_start;
+        for (;;) {
+            const int axis = t_next.x <= t_next.y ? (t_next.x <= t_next.z ? 0 : 2)
+                                                  : (t_next.y <= t_next.z ? 1 : 2);
+            const float t_exit = std::min(std::max(t_next[axis], t_enter), ray.length_mm);
+            if (!visit(c, cells.index(c), t_enter, t_exit)) return;
+            if (t_exit >= ray.length_mm) return;
+            c[axis] += step[axis];
+            t_next[axis] += t_delta[axis];
+            if (c[axis] < 0 || c[axis] >= cells.dims[axis]) {   // rounding: out before t = length
+                c[axis] = std::clamp(c[axis], 0, cells.dims[axis] - 1);   // stay in the last cell
+                t_next[axis] = INFINITY;                                  // up to the end
+            }
+            t_enter = t_exit;
+        }
+    }
+};
+
+// Step 4, leaping (the "proximity clouds" of Cohen and Sheffer 1994): per cell, the Chebyshev
+// distance in cells to the nearest cell that must be sampled (0 for those), at most 255.  Every
+// cell within d - 1 of a cell at distance d may be skipped, so a ray in it can leap straight to
+// where it leaves the box of (2d - 1)^3 cells around it (trimmed like a cell's run).  Two raster passes over the 26
+// neighbours compute the distance exactly (Rosenfeld and Pfaltz's chessboard transform).
+inline std::vector<std::uint8_t> empty_distance(const MacroCells& cells, const std::vector<std::uint8_t>& sampled) {
+    const glm::ivec3 n = cells.dims;
+    std::vector<std::uint8_t> distance(cells.count());
+    for (std::size_t i = 0; i < distance.size(); ++i) distance[i] = sampled[i] ? 0 : 255;
+    auto relax = [&](int x, int y, int z, int direction) {   // from the neighbours already passed
+        int best = distance[cells.index({x, y, z})];
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int order = direction * (dz != 0 ? dz : dy != 0 ? dy : dx);   // < 0: passed
+                    const glm::ivec3 q(x + dx, y + dy, z + dz);
+                    if (order >= 0 || glm::any(glm::lessThan(q, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(q, n)))
+                        continue;
+                    best = std::min(best, distance[cells.index(q)] + 1);
+                }
+        distance[cells.index({x, y, z})] = std::uint8_t(best);
+    };
+    for (int z = 0; z < n.z; ++z)
+        for (int y = 0; y < n.y; ++y)
+            for (int x = 0; x < n.x; ++x) relax(x, y, z, 1);
+    for (int z = n.z - 1; z >= 0; --z)
+        for (int y = n.y - 1; y >= 0; --y)
+            for (int x = n.x - 1; x >= 0; --x) relax(x, y, z, -1);
+    return distance;
+}
+
+// The samples of march() (common/ray_march.h) by number, at exactly its positions: k = 0 .. n - 1
+// at entry + (k + 1/2) step_voxel, then the residual step's (k = n) at t = n step + residual / 2.
+struct MarchSamples {
+    const VoxelRay& ray;
+    float step_mm;                     // the full step
+    RaySteps steps;                    // n full steps and the residual
+    glm::vec3 step_voxel;              // one full step, voxels
+    float t_residual;                  // the residual step's midpoint
+    int count;                         // n, plus 1 with a residual step
+
+    MarchSamples(const VoxelRay& r, float step)
+        : ray(r), step_mm(step), steps(ray_steps(r.length_mm, step)), step_voxel(step * r.direction_voxel),
+          t_residual(float(steps.full_steps) * step + 0.5f * steps.residual_mm),
+          count(steps.full_steps + (steps.residual_mm > 0.0f ? 1 : 0)) {}
+
+    glm::vec3 position(int k) const {
+        return k < steps.full_steps ? ray.entry_voxel + (float(k) + 0.5f) * step_voxel
+                                    : ray.entry_voxel + t_residual * ray.direction_voxel;
+    }
+    float length_mm(int k) const { return k < steps.full_steps ? step_mm : steps.residual_mm; }
+};
+
+// A leap costs about as much as walking ten cells (a fresh start of the DDA, the box's faces, the
+// trimming), so the walk leaps only from cells at least this far from the nearest one to sample:
+// the box is then 7^3 cells or more, and the ray crosses at least 3 of them (measured on the CT:
+// distance 4 beats 2 and 6; docs/06, "Leaping").
+constexpr int kLeapDistance = 4;
+
+// march() with skipping.  For each cell of the walk, skip_cell(cell index) says whether its
+// samples may be left out; take(k_begin, k_end) takes samples k_begin .. k_end - 1 in order and
+// returns false to stop the ray (early termination).  With `distance` (step 4, made from cells
+// that skip_cell always skips) the walk also leaps across empty boxes.
+template <class SkipCell, class Take>
+inline void march_skipping(const MacroCells& cells, const MarchSamples& samples, SkipCell&& skip_cell, Take&& take,
+                           const std::vector<std::uint8_t>* distance = nullptr) {
+    const VoxelRay& ray = samples.ray;
+    const int full = samples.steps.full_steps, count = samples.count;
+    const float steps_per_mm = 1.0f / samples.step_mm;
+    auto count_before = [&](float t) {            // samples with t_k < t (to rounding; see below)
+        if (t >= ray.length_mm) return count;
+        const int n = int(std::clamp(std::ceil(t * steps_per_mm - 0.5f), 0.0f, float(full)));
+        return n == full && count > full && samples.t_residual < t ? count : n;
+    };
+    const float side = float(cells.cell_voxels);
+    auto inside = [&](int k, glm::vec3 lo, glm::vec3 hi) {   // sample k's own position in [lo, hi)
+        const glm::vec3 p = samples.position(k);
+        return p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x < hi.x && p.y < hi.y && p.z < hi.z;
+    };
+    // Rounding may attribute a sample next to a face to the wrong side of it: a run of samples
+    // to skip is trimmed until its first and last lie in the box (then all between do, since
+    // positions are monotone along each axis).  Returns the first sample after the skipped run.
+    int k = 0;
+    bool go = true;
+    auto skip_run = [&](int end, glm::vec3 lo, glm::vec3 hi) {
+        int first = k, last = end;
+        while (first < last && !inside(first, lo, hi)) ++first;
+        while (last > first && !inside(last - 1, lo, hi)) --last;
+        if (first == last) return false;          // nothing surely inside: take them as usual
+        if (first > k && !(go = take(k, first))) return true;
+        k = last;                                 // [last, end) are left for what follows
+        return true;
+    };
+    const CellWalk walk(cells, ray);
+    float t_start = 0.0f;
+    for (bool leaped = true; leaped && go;) {
+        leaped = false;
+        walk.walk(t_start, [&](glm::ivec3 c, std::size_t cell, float, float t_exit) {
+            if (distance && (*distance)[cell] >= kLeapDistance) {   // leap across the empty box around c
+                const int r = (*distance)[cell] - 1;
+                glm::vec3 lo, hi;
+                float t_leave = ray.length_mm;
+                for (int axis = 0; axis < 3; ++axis) {
+                    lo[axis] = float(std::max(c[axis] - r, 0)) * side;
+                    hi[axis] = float(std::min(c[axis] + r + 1, cells.dims[axis])) * side;
+                    if (walk.step[axis] != 0)
+                        t_leave = std::min(t_leave, ((walk.step[axis] > 0 ? hi : lo)[axis] - ray.entry_voxel[axis]) *
+                                                        walk.per_direction[axis]);
+                }
+                if (t_leave > t_exit && skip_run(std::max(k, count_before(t_leave)), lo, hi)) {
+                    t_start = t_leave;
+                    leaped = go && t_leave < ray.length_mm;
+                    return false;                 // restart the walk where the ray leaves the box
+                }
+            }
+            const int end = std::max(k, count_before(t_exit));
+            if (end == k) return true;
+            if (!skip_cell(cell)) {
+                go = take(k, end);
+                k = end;
+                return go;
+            }
+            const glm::vec3 lo(float(c.x) * side, float(c.y) * side, float(c.z) * side);
+            skip_run(end, lo, lo + side);
+            return go;
+        });
+    }
+    if (go && k < count) take(k, count);
+}

@@ -1,0 +1,199 @@
+#version 330 core
+// Chapter 07, the GPU raycaster (docs/07_gpu_raycaster.md): chapter 04's front-to-back loop
+// (and chapter 02's MIP), one fragment per pixel, with the same names as the C++.
+//
+// Compiled in variants by #defines that the program inserts after the #version line:
+//   RAY_COMPOSITE or RAY_MAX              the ray function (--ray composite | max)
+//   INTERP_LINEAR or INTERP_NEAREST       reconstruction (--interp linear | nearest)
+// Spaces: the camera frame is in world mm; marching is in voxel coordinates (voxel (i,j,k)'s
+// centre at p = (i,j,k), the box [0, dims - 1]); t and lengths are in mm along the ray.
+
+// ---- inputs (chapters/07_gpu_raycaster/main.cpp, set_uniforms) -------------------------------
+uniform sampler3D volume_texture;    // texel values; value = texel * value_scale + value_offset
+uniform sampler1D transfer_texture;  // TransferTable::rgba: premultiplied (alpha_s c, alpha_s) per step
+uniform sampler3D cell_texture;      // per macro cell: visible 1 / 0 (composite), largest value (MIP)
+uniform ivec3 dims;                  // voxels along x, y, z
+uniform vec3 texel_size;             // 1 / dims: one texel in texture coordinates
+uniform vec3 spacing_mm;             // between voxel centres, mm
+uniform ivec3 cell_dims;             // macro cells along x, y, z (common/macro_cells.h)
+uniform float cell_voxels;           // B: voxels along a cell's side
+uniform vec3 eye_voxel;              // the camera position, voxel coordinates
+uniform vec3 forward;                // camera frame, world, unit vectors (common/camera.h)
+uniform vec3 right;
+uniform vec3 up;
+uniform float tan_half_fov;          // tan(vertical fov / 2)
+uniform float aspect;                // width / height
+uniform vec2 image_size;             // pixels
+uniform float step_mm;               // the full ray step, mm
+uniform float ert_epsilon;           // stop when A >= 1 - ert_epsilon (composite)
+uniform float value_scale;           // texel -> volume value (e.g. HU)
+uniform float value_offset;
+uniform float table_value_lo;        // TransferTable::value_lo
+uniform float table_index_scale;     // (N - 1) / (value_hi - value_lo)
+uniform float table_entries;         // N
+uniform float window_lo;             // MIP grey window: the value shown black ...
+uniform float window_hi;             // ... and the value shown white
+
+layout(location = 0) out vec4 colour;         // premultiplied RGBA; black, transparent background
+layout(location = 1) out float sample_count;  // samples this ray took (--frames' "samples")
+
+// ---- reading the volume (common/sampler.h) ---------------------------------------------------
+// [quote:gpu_sample] reading the volume and the transfer function: two texture reads
+// The texel value at voxel position p_voxel; the caller maps it to the volume's units.
+float sample_volume(vec3 p_voxel) {
+#ifdef INTERP_NEAREST
+    // VoxelGrid::nearest: the closest voxel centre, p clamped to the box.
+    ivec3 voxel = ivec3(clamp(p_voxel, vec3(0.0), vec3(dims - 1)) + 0.5);
+    return texelFetch(volume_texture, voxel, 0).r;
+#else
+    // VoxelGrid::linear: trilinear between the eight voxel centres around p, by the texture unit.
+    // Texel i's centre is at (i + 0.5) / dims (docs/07, "Texel centres"); CLAMP_TO_EDGE clamps
+    // p to the box as the C++ does.
+    return textureLod(volume_texture, (p_voxel + 0.5) * texel_size, 0.0).r;
+#endif
+}
+
+// TransferTable::lookup (common/transfer_function.h): entry i holds the value
+// table_value_lo + i / table_index_scale; the 1D texture's texel i is centred at (i + 0.5) / N.
+vec4 lookup(float value) {
+    float u = (value - table_value_lo) * table_index_scale;   // fractional entry index
+    return textureLod(transfer_texture, (u + 0.5) / table_entries, 0.0);
+}
+// [/quote:gpu_sample]
+
+// ---- the DDA's step into the next macro cell (traverse_cells, common/macro_cells.h) ----------
+// The axes whose face the ray crosses first move on (two or three at an edge or a corner).
+// Rounding may carry the DDA out of the grid just before the ray ends: it then stays in the last
+// cell, and that axis is not crossed again.
+void next_cell(float t_exit, ivec3 cell_step, vec3 t_delta, inout ivec3 cell, inout vec3 t_next) {
+    bvec3 crossing = equal(t_next, vec3(t_exit));
+    ivec3 moved = cell + ivec3(crossing) * cell_step;
+    bvec3 outside = bvec3(ivec3(lessThan(moved, ivec3(0))) + ivec3(greaterThanEqual(moved, cell_dims)));
+    cell = clamp(moved, ivec3(0), cell_dims - 1);
+    t_next = mix(t_next + vec3(crossing) * t_delta, vec3(3.0e38), outside);
+}
+
+void main() {
+    colour = vec4(0.0);
+    sample_count = 0.0;
+
+    // [quote:gpu_ray] the pixel's ray, into voxel coordinates, the slab test, the steps
+    // ---- the camera ray through this pixel's centre (Camera::ray_through_pixel) ---------------
+    // gl_FragCoord is (x + 0.5, y + 0.5) with y counted up from the bottom row, so the C++'s
+    // 1 - 2 (row + 0.5) / height, row counted from the top, is 2 gl_FragCoord.y / height - 1.
+    float sx = (2.0 * gl_FragCoord.x / image_size.x - 1.0) * tan_half_fov * aspect;
+    float sy = (2.0 * gl_FragCoord.y / image_size.y - 1.0) * tan_half_fov;
+    vec3 direction = normalize(forward + sx * right + sy * up);
+
+    // ---- into voxel coordinates, and the slab test there (voxel_ray, intersect_ray_box) -------
+    // t stays in mm: origin and direction are both divided by the spacing.
+    vec3 origin_voxel = eye_voxel;
+    vec3 direction_voxel = direction / spacing_mm;
+    vec3 box_min = vec3(0.0);
+    vec3 box_max = vec3(dims - 1);
+    float t_near = 0.0;                               // only t >= 0 counts
+    float t_far = 3.0e38;
+    for (int axis = 0; axis < 3; ++axis) {
+        if (direction_voxel[axis] == 0.0) {           // parallel: decided by comparison, never 0 * inf
+            if (origin_voxel[axis] < box_min[axis] || origin_voxel[axis] > box_max[axis]) return;
+            continue;                                 // inside this slab for every t
+        }
+        // Update the interval for this axis's slab (docs/01, eq. 1-2).
+        float inv_direction = 1.0 / direction_voxel[axis];
+        float t_enter = (box_min[axis] - origin_voxel[axis]) * inv_direction;
+        float t_leave = (box_max[axis] - origin_voxel[axis]) * inv_direction;
+        if (t_enter > t_leave) { float swap = t_enter; t_enter = t_leave; t_leave = swap; }
+        t_leave *= 1.0000003576;                      // 1 + 2 gamma(3): conservative against rounding
+        t_near = t_enter > t_near ? t_enter : t_near;
+        t_far = t_leave < t_far ? t_leave : t_far;
+        if (t_near > t_far) return;                   // a miss: the background
+    }
+    vec3 entry_voxel = origin_voxel + t_near * direction_voxel;
+    float length_mm = t_far - t_near;
+
+    // ---- the steps: full steps, then the residual (ray_steps, march; common/ray_march.h) ------
+    int full_steps = int(floor(length_mm / step_mm));
+    float residual_mm = length_mm - float(full_steps) * step_mm;
+    if (residual_mm < 0.0) residual_mm = 0.0;                       // rounding of the floor
+    if (residual_mm >= step_mm) { ++full_steps; residual_mm -= step_mm; }
+    vec3 step_voxel = step_mm * direction_voxel;                    // one full step, voxels
+    vec3 residual_voxel = entry_voxel + (float(full_steps) * step_mm + 0.5 * residual_mm) * direction_voxel;
+    // [/quote:gpu_ray]
+
+    // ---- the macro cells along the ray: a 3D DDA (traverse_cells, common/macro_cells.h) --------
+    // Cell c spans [c B, (c + 1) B) voxels on each axis.  t_next: where the ray crosses the next
+    // cell face on each axis (mm from the entry point); t_delta: the t across one cell.  A zero
+    // direction component becomes a tiny positive one: that axis's faces are never crossed.
+    vec3 inv_direction_voxel = 1.0 / mix(direction_voxel, vec3(1.0e-30), equal(direction_voxel, vec3(0.0)));
+    ivec3 cell = clamp(ivec3(floor(entry_voxel / cell_voxels)), ivec3(0), cell_dims - 1);
+    ivec3 cell_step = ivec3(sign(direction_voxel));
+    vec3 next_faces = (vec3(cell) + vec3(greaterThan(direction_voxel, vec3(0.0)))) * cell_voxels;
+    vec3 t_next = (next_faces - entry_voxel) * inv_direction_voxel;
+    vec3 t_delta = cell_voxels * abs(inv_direction_voxel);
+    float steps_per_mm = 1.0 / step_mm;
+    int samples = 0;
+    int k = 0;                                        // the next full step to take (or skip)
+
+#ifdef RAY_MAX
+    // ---- maximum intensity projection (chapter 02, --ray max) --------------------------------
+    // A cell no brighter than the maximum so far (or than the window's black) cannot change the
+    // pixel: skip it (docs/06, eq. 2).  Once the maximum reaches the window's white, stop.
+    float max_texel = -3.0e38;                                     // largest texel value so far
+    float max_value = -3.0e38;                                     // the same in the volume's units
+    while (k < full_steps) {
+        float t_exit = min(min(t_next.x, t_next.y), t_next.z);    // where the ray leaves this cell
+        int k_end = int(clamp(ceil(t_exit * steps_per_mm - 0.5), float(k), float(full_steps)));
+        if (texelFetch(cell_texture, cell, 0).r > max(max_value, window_lo)) {   // else: skip it
+            for (; k < k_end; ++k, ++samples)
+                max_texel = max(max_texel, sample_volume(entry_voxel + (float(k) + 0.5) * step_voxel));
+            max_value = max_texel * value_scale + value_offset;    // the map increases: max commutes
+            if (max_value >= window_hi) break;                     // white: the pixel is final
+        }
+        k = k_end;
+        next_cell(t_exit, cell_step, t_delta, cell, t_next);
+    }
+    if (max_value < window_hi && residual_mm > 0.0) {
+        max_texel = max(max_texel, sample_volume(residual_voxel));
+        max_value = max_texel * value_scale + value_offset;
+        ++samples;
+    }
+    if (full_steps == 0 && residual_mm == 0.0) return;             // grazing ray: no sample
+    float grey = clamp((max_value - window_lo) / (window_hi - window_lo), 0.0, 1.0);
+    colour = vec4(vec3(grey), 1.0);
+    sample_count = float(samples);
+#else
+    // [quote:gpu_composite] front to back over the visible cells, until nearly opaque; the residual step
+    // ---- front-to-back compositing with early ray termination (chapter 04) ---------------------
+    // A cell where the table is zero for every value it holds adds exactly nothing: skip it
+    // (docs/06, eq. 1).
+    bool terminated = false;
+    while (k < full_steps && !terminated) {
+        float t_exit = min(min(t_next.x, t_next.y), t_next.z);    // where the ray leaves this cell
+        int k_end = int(clamp(ceil(t_exit * steps_per_mm - 0.5), float(k), float(full_steps)));
+        if (texelFetch(cell_texture, cell, 0).r != 0.0) {          // else: invisible, skip it
+            for (; k < k_end; ++k) {
+                ++samples;
+                float value = sample_volume(entry_voxel + (float(k) + 0.5) * step_voxel) * value_scale + value_offset;
+                vec4 sample_rgba = lookup(value);                  // (alpha_s c, alpha_s)
+                colour += (1.0 - colour.a) * sample_rgba;          // "under" (docs/04, eq. 2)
+                if (colour.a >= 1.0 - ert_epsilon) { terminated = true; break; }   // early ray termination
+            }
+        }
+        k = terminated ? k : k_end;
+        next_cell(t_exit, cell_step, t_delta, cell, t_next);
+    }
+    if (!terminated && residual_mm > 0.0) {
+        // The residual step: its own opacity 1 - (1 - alpha_s)^(residual / step) (docs/03, eq. 3),
+        // the colour scaled with it (the table's colour is premultiplied by alpha_s).
+        vec4 sample_rgba = lookup(sample_volume(residual_voxel) * value_scale + value_offset);
+        if (sample_rgba.a > 0.0) {
+            float alpha_r = sample_rgba.a >= 1.0 ? 1.0 : 1.0 - pow(1.0 - sample_rgba.a, residual_mm / step_mm);
+            sample_rgba *= alpha_r / sample_rgba.a;
+        }
+        colour += (1.0 - colour.a) * sample_rgba;
+        ++samples;
+    }
+    // [/quote:gpu_composite]
+    sample_count = float(samples);
+#endif
+}

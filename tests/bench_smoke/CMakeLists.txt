@@ -1,0 +1,22 @@
+# The benchmark harness's plumbing (bench/compare_vtk.py; docs/benchmarks.md), never its speed:
+# speed targets live in the benchmark's printed numbers, not in timed tests.  `--quick --no-vtk`
+# runs every built chapter row once (1 frame, 32 x 32) with the options the benchmark gives it,
+# so the test fails when the script breaks, when a chapter rejects its row's options, or when
+# chapter 01 (always built) is not measured.  ctest -L bench-smoke
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  set(bench_out ${CMAKE_CURRENT_BINARY_DIR})
+  add_test(NAME bench.smoke
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/compare_vtk.py --quick --no-vtk
+      --rows all --require ch01-plumbing --build-dir ${CMAKE_BINARY_DIR} --volume ${CRANIUM_PATH}
+      --results ${bench_out}/results --work ${bench_out}/work)
+  # The set-up check: a missing VTK peer script is a one-line error naming the path, not a trace.
+  add_test(NAME bench.smoke_missing_vtk_peer
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/compare_vtk.py --quick
+      --rows ch01-plumbing --build-dir ${CMAKE_BINARY_DIR} --volume ${CRANIUM_PATH}
+      --vtk-peer ${bench_out}/no_such_dir/render.py
+      --results ${bench_out}/results_missing --work ${bench_out}/work_missing)
+  set_tests_properties(bench.smoke_missing_vtk_peer PROPERTIES
+    PASS_REGULAR_EXPRESSION "compare_vtk: error: VTK's timing script is missing: [^\n]*no_such_dir")
+  set_tests_properties(bench.smoke bench.smoke_missing_vtk_peer PROPERTIES LABELS bench-smoke)
+endif()

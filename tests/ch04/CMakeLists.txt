@@ -1,0 +1,7 @@
+# Chapter 04 (docs/04_front_to_back.md): front to back == back to front; the termination bound.
+vr_add_gtest(test_ch04_front_to_back LABEL "unit;ch04" SOURCES test_ch04_front_to_back.cpp)
+target_compile_definitions(test_ch04_front_to_back PRIVATE
+  CH04_PROGRAM="$<TARGET_FILE:ch04_front_to_back>"
+  CH03_PROGRAM="$<TARGET_FILE:ch03_back_to_front>"
+  VR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_ch04_front_to_back ch04_front_to_back ch03_back_to_front)

@@ -1,0 +1,115 @@
+// Chapter 06 (docs/06_making_it_fast.md): the program makes chapter 04's image (chapter 05's
+// --jitter off for MIP) bit for bit, whatever it skips, however its threads share the pixels:
+//  * composite against chapter 04 and MIP against chapter 05, on phantoms and the CT, over
+//    steps, reconstructions, views (a grazing one and one from inside the box) and cell sizes;
+//  * the same for --skip leap, cells and off, --tiles on and off, 1 and 2 threads;
+//  * early termination stays within its bound, eps times the brightest colour;
+//  * skipping really leaves samples out (the "samples" count), and bad options write no image.
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "chapter_process.h"
+
+namespace {
+
+const std::string kProgram = CH06_PROGRAM;
+const std::string kChapter04 = CH04_PROGRAM;
+const std::string kChapter05 = CH05_PROGRAM;
+
+std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& extra) {
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+}
+
+bool same_pixels(const Image& a, const Image& b) {
+    return a.width == b.width && a.height == b.height && a.rgba == b.rgba;
+}
+
+// The scenes: phantoms at several steps and views, and the CT where it has been fetched.
+std::vector<std::vector<std::string>> scenes() {
+    std::vector<std::vector<std::string>> out = {
+        {"--volume", "shepp-logan:48", "--width", "48", "--height", "40", "--azimuth", "25", "--elevation", "15"},
+        {"--volume", "shepp-logan:48", "--width", "40", "--height", "40", "--step", "3.3", "--interp", "nearest"},
+        {"--volume", "aniso-sphere:33", "--width", "37", "--height", "29", "--azimuth", "-70", "--elevation", "60",
+         "--step", "0.9"},
+        {"--volume", "box:24", "--width", "40", "--height", "40", "--azimuth", "35", "--elevation", "0"},   // grazing
+        {"--volume", "sphere:32", "--width", "40", "--height", "40", "--distance", "0.2", "--fov", "100"},  // inside
+    };
+    if (std::filesystem::exists(VR_CRANIUM_PATH))
+        out.push_back({"--volume", VR_CRANIUM_PATH, "--width", "64", "--height", "64", "--azimuth", "20", "--elevation", "10"});
+    return out;
+}
+
+}  // namespace
+
+TEST(Chapter06, CompositeIsChapter04BitForBit) {
+    for (const auto& scene : scenes()) {
+        const Image reference = render_exr(kChapter04, scene, "ch04");
+        for (const std::string cell : {"4", "8", "3"})
+            EXPECT_TRUE(same_pixels(reference, render_exr(kProgram, with(scene, {"--cell", cell}), "ch06")))
+                << scene[1] << " cell " << cell;
+    }
+}
+
+TEST(Chapter06, MipIsChapter05WithoutJitterBitForBit) {
+    for (const auto& scene : scenes()) {
+        const Image reference = render_exr(kChapter05, with(scene, {"--ray", "max", "--jitter", "off"}), "ch05");
+        EXPECT_TRUE(same_pixels(reference, render_exr(kProgram, with(scene, {"--ray", "max"}), "ch06"))) << scene[1];
+    }
+}
+
+TEST(Chapter06, SkippingTilesAndThreadsNeverChangeThePixels) {
+    const auto scene = scenes()[0];
+    for (const std::string ray : {"composite", "max"}) {
+        const Image reference = render_exr(kProgram, with(scene, {"--ray", ray, "--skip", "off", "--tiles", "off",
+                                                                  "--threads", "1"}), "plain");
+        for (const std::string skip : {"leap", "cells", "off"})
+            for (const std::string tiles : {"on", "off"})
+                for (const std::string threads : {"1", "2"})
+                    EXPECT_TRUE(same_pixels(reference, render_exr(kProgram, with(scene, {"--ray", ray, "--skip", skip,
+                                                                  "--tiles", tiles, "--threads", threads}), "variant")))
+                        << ray << " --skip " << skip << " --tiles " << tiles << " --threads " << threads;
+    }
+}
+
+TEST(Chapter06, EarlyTerminationStaysWithinItsBound) {
+    const auto scene = scenes()[0];
+    const Image full = render_exr(kProgram, with(scene, {"--ert", "0"}), "full");
+    for (const double eps : {1e-3, 1e-2, 0.1}) {
+        const Image early = render_exr(kProgram, with(scene, {"--ert", std::to_string(eps)}), "early");
+        double worst = 0.0;
+        for (std::size_t i = 0; i < full.rgba.size(); ++i)
+            for (int c = 0; c < 4; ++c) worst = std::max(worst, double(std::fabs(full.rgba[i][c] - early.rgba[i][c])));
+        EXPECT_LE(worst, eps * 1.0 + 1e-6) << "eps " << eps << " (colours are at most 1)";
+        if (eps >= 0.1) { EXPECT_GT(worst, 1e-4) << "a loose eps should change something"; }
+    }
+}
+
+TEST(Chapter06, SkippingLeavesSamplesOut) {
+    auto samples = [&](const std::vector<std::string>& extra) {
+        std::string output;
+        render_exr(kProgram, with(with(scenes()[0], {"--frames", "1"}), extra), "count", &output);
+        const std::size_t at = output.find("\"samples\": ");
+        return at == std::string::npos ? -1.0 : std::stod(output.substr(at + 11));
+    };
+    const double off = samples({"--skip", "off"}), cells = samples({"--skip", "cells"}), leap = samples({"--skip", "leap"});
+    EXPECT_GT(off, 0.0);
+    EXPECT_LT(cells, 0.9 * off);
+    EXPECT_LE(leap, cells);
+}
+
+TEST(Chapter06, BadOptionsWriteNoImage) {
+    const std::string out = test_output_path("bad.png");
+    for (const std::vector<std::string>& bad : {std::vector<std::string>{"--cell", "0"},
+                                               std::vector<std::string>{"--skip", "maybe"},
+                                               std::vector<std::string>{"--ray", "max", "--window", "1"}}) {
+        const ProgramResult result = run_program(kProgram, with({"--volume", "sphere:16", "--width", "8", "--height", "8",
+                                                                 "--out", out}, bad));
+        EXPECT_NE(result.exit_code, 0) << result.output;
+        EXPECT_FALSE(std::filesystem::exists(out));
+    }
+}

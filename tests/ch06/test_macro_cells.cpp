@@ -1,0 +1,223 @@
+// The macro-cell grid (common/macro_cells.h): min/max over each cell's footprint, the walk keeps
+// every sample of chapter 04's grid inside the footprint of the cell it is attributed to and
+// always moves on, and a cell marked invisible really looks up zero everywhere.
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "macro_cells.h"
+#include "sampler.h"
+
+namespace {
+
+Volume random_volume(glm::ivec3 dims, glm::dvec3 spacing, std::uint32_t seed) {
+    Volume v = make_volume("random", dims, spacing, VoxelType::int16);
+    std::mt19937 rng(seed);
+    std::int16_t* voxels = v.voxels<std::int16_t>();
+    // Mostly "air" with a few dense blobs, so that some cells are visible and most are not.
+    for (std::size_t n = 0; n < v.voxel_count(); ++n) voxels[n] = std::int16_t(-1000 + int(rng() % 200));
+    for (int blob = 0; blob < 6; ++blob) {
+        const glm::ivec3 c(int(rng() % unsigned(dims.x)), int(rng() % unsigned(dims.y)), int(rng() % unsigned(dims.z)));
+        voxels[v.index(c.x, c.y, c.z)] = std::int16_t(1200);
+    }
+    v.update_value_range();
+    return v;
+}
+
+std::vector<Ray> random_rays(const Volume& v, int count, std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const glm::dvec3 centre = 0.5 * v.bounds_max_mm();
+    const double radius = glm::length(v.bounds_max_mm());
+    std::vector<Ray> rays;
+    while (int(rays.size()) < count) {
+        const glm::dvec3 eye = centre + radius * glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+        const glm::dvec3 target = centre + 0.5 * v.bounds_max_mm() * glm::dvec3(u(rng), u(rng), u(rng));
+        rays.push_back({eye, glm::normalize(target - eye)});
+    }
+    // Axis-parallel rays (zero direction components) and one along a cell boundary plane.
+    rays.push_back({centre + glm::dvec3(-radius, 0.0, 0.0), {1.0, 0.0, 0.0}});
+    rays.push_back({glm::dvec3(8.0, -radius, 8.0) * v.spacing_mm, {0.0, 1.0, 0.0}});
+    return rays;
+}
+
+}  // namespace
+
+TEST(MacroCells, MinMaxCoverTheFootprintWithItsBorder) {
+    const Volume v = random_volume({29, 17, 9}, {1.0, 1.0, 1.0}, 1u);
+    const MacroCells cells(v, 8);
+    EXPECT_EQ(cells.dims, glm::ivec3(4, 3, 2));   // (dims - 1) / 8 + 1; cell (3, 2, 1) holds one layer
+    for (int cz = 0; cz < cells.dims.z; ++cz)
+        for (int cy = 0; cy < cells.dims.y; ++cy)
+            for (int cx = 0; cx < cells.dims.x; ++cx) {
+                const glm::ivec3 c(cx, cy, cz);
+                const glm::ivec3 lo = glm::min(c * 8, v.dims - 2), hi = glm::min(c * 8 + 8, v.dims - 1);
+                float v_lo = INFINITY, v_hi = -INFINITY;
+                for (int k = lo.z; k <= hi.z; ++k)
+                    for (int j = lo.y; j <= hi.y; ++j)
+                        for (int i = lo.x; i <= hi.x; ++i) {
+                            v_lo = std::min(v_lo, v.value(i, j, k));
+                            v_hi = std::max(v_hi, v.value(i, j, k));
+                        }
+                EXPECT_EQ(cells.value_min[cells.index(c)], v_lo);
+                EXPECT_EQ(cells.value_max[cells.index(c)], v_hi);
+            }
+}
+
+namespace {
+
+// Front to back with early termination over march()'s samples, and the same with skipping.
+glm::vec4 composite_plain(const VoxelGrid<std::int16_t>& grid, const TransferTable& table, const VoxelRay& ray,
+                          float step, int& samples) {
+    glm::vec4 sum(0.0f);
+    march(ray, step, [&](glm::vec3 p, float length) {
+        ++samples;
+        sum += (1.0f - sum.a) * table.lookup_for_length(grid.linear_in_box(p), length);
+        return sum.a < 0.99f;
+    });
+    return sum;
+}
+
+glm::vec4 composite_skipping(const VoxelGrid<std::int16_t>& grid, const TransferTable& table, const VoxelRay& ray,
+                             float step, const MacroCells& cells, const std::vector<std::uint8_t>& visible,
+                             const std::vector<std::uint8_t>* distance, int& samples) {
+    const MarchSamples ray_samples(ray, step);
+    glm::vec4 sum(0.0f);
+    march_skipping(cells, ray_samples, [&](std::size_t c) { return !visible[c]; },
+                   [&](int k0, int k1) {
+                       for (int k = k0; k < k1; ++k) {
+                           ++samples;
+                           sum += (1.0f - sum.a) * table.lookup_for_length(grid.linear_in_box(ray_samples.position(k)),
+                                                                           ray_samples.length_mm(k));
+                           if (!(sum.a < 0.99f)) return false;
+                       }
+                       return true;
+                   },
+                   distance);
+    return sum;
+}
+
+}  // namespace
+
+TEST(MacroCells, MarchSamplesAreMarchsSamples) {
+    const Volume v = random_volume({61, 45, 23}, {0.9, 0.9, 1.6}, 2u);
+    for (float step : {0.45f, 3.1f})
+        for (const Ray& world : random_rays(v, 50, 8u)) {
+            const VoxelRay ray = voxel_ray(v, world);
+            if (!ray.hit) continue;
+            const MarchSamples samples(ray, step);
+            int k = 0;
+            march(ray, step, [&](glm::vec3 p, float length) {
+                EXPECT_EQ(samples.position(k), p) << k;
+                EXPECT_EQ(samples.length_mm(k), length) << k;
+                ++k;
+                return true;
+            });
+            EXPECT_EQ(k, samples.count);
+        }
+}
+
+TEST(MacroCells, SkippingKeepsEveryPixelBitForBit) {
+    const Volume v = random_volume({61, 45, 23}, {0.9, 0.9, 1.6}, 2u);
+    const VoxelGrid<std::int16_t> grid(v, v.voxels<std::int16_t>());
+    const TransferFunction tf = load_transfer_function("ct-bone");
+    long long plain_samples = 0, skipping_samples = 0, leaping_samples = 0;
+    for (int side : {4, 8}) {
+        const MacroCells cells(v, side);
+        for (float step : {0.45f, 0.9f, 3.1f}) {
+            const TransferTable table(tf, step, v.value_min, v.value_max);
+            const std::vector<std::uint8_t> visible = visible_cells(cells, table);
+            const std::vector<std::uint8_t> distance = empty_distance(cells, visible);
+            for (const Ray& world : random_rays(v, 300, 3u)) {
+                const VoxelRay ray = voxel_ray(v, world);
+                if (!ray.hit) continue;
+                int a = 0, b = 0, c = 0;
+                const glm::vec4 plain = composite_plain(grid, table, ray, step, a);
+                const glm::vec4 skipping = composite_skipping(grid, table, ray, step, cells, visible, nullptr, b);
+                const glm::vec4 leaping = composite_skipping(grid, table, ray, step, cells, visible, &distance, c);
+                EXPECT_EQ(plain, leaping) << "leaping, cell " << side << " step " << step;
+                EXPECT_LE(c, b + 2) << "leaping takes no more samples than skipping cell by cell";
+                leaping_samples += c;
+                EXPECT_EQ(plain, skipping) << "cell " << side << " step " << step << " ray " << world.origin.x << "," << world.origin.y << "," << world.origin.z << " dir " << world.direction.x << "," << world.direction.y << "," << world.direction.z << " samples " << a << " vs " << b;
+                plain_samples += a;
+                skipping_samples += b;
+            }
+        }
+    }
+    EXPECT_LT(skipping_samples, plain_samples / 2) << "most of the test volume is empty";
+    EXPECT_LE(leaping_samples, skipping_samples + 1000);
+}
+
+TEST(MacroCells, TrimmingTakesTheSamplesNextToFaces) {
+    // Skip every cell: only the samples that rounding puts on the far side of a face of the cell
+    // they are attributed to are taken, and those are few; every sample taken or skipped once.
+    const Volume v = random_volume({61, 45, 23}, {0.9, 0.9, 1.6}, 2u);
+    const MacroCells cells(v, 8);
+    long long total = 0, taken = 0;
+    for (const Ray& world : random_rays(v, 300, 5u)) {
+        const VoxelRay ray = voxel_ray(v, world);
+        if (!ray.hit) continue;
+        const MarchSamples ray_samples(ray, 0.7f);
+        int next = 0;
+        march_skipping(cells, ray_samples, [](std::size_t) { return true; },
+                       [&](int k0, int k1) {
+                           EXPECT_GE(k0, next) << "in order, never twice";
+                           EXPECT_LT(k0, k1);
+                           next = k1;
+                           taken += k1 - k0;
+                           return true;
+                       });
+        const int count = ray_samples.count;
+        total += count;
+    }
+    EXPECT_GT(total, 10000);
+    EXPECT_LT(taken, total / 20);
+}
+
+TEST(MacroCells, EmptyDistanceIsTheChessboardDistance) {
+    const Volume v = random_volume({61, 45, 23}, {1.0, 1.0, 1.0}, 6u);
+    const MacroCells cells(v, 4);
+    std::vector<std::uint8_t> sampled(cells.count(), 0);
+    std::mt19937 rng(9u);
+    for (int n = 0; n < 12; ++n) sampled[rng() % cells.count()] = 1;
+    const std::vector<std::uint8_t> distance = empty_distance(cells, sampled);
+    for (int z = 0; z < cells.dims.z; ++z)
+        for (int y = 0; y < cells.dims.y; ++y)
+            for (int x = 0; x < cells.dims.x; ++x) {
+                int best = 255;   // brute force: the nearest sampled cell in the max norm
+                for (int zz = 0; zz < cells.dims.z; ++zz)
+                    for (int yy = 0; yy < cells.dims.y; ++yy)
+                        for (int xx = 0; xx < cells.dims.x; ++xx)
+                            if (sampled[cells.index({xx, yy, zz})])
+                                best = std::min(best, std::max({std::abs(x - xx), std::abs(y - yy), std::abs(z - zz)}));
+                ASSERT_EQ(distance[cells.index({x, y, z})], best) << x << "," << y << "," << z;
+            }
+}
+
+TEST(MacroCells, InvisibleCellsLookUpZeroEverywhere) {
+    const Volume v = random_volume({40, 40, 20}, {1.0, 1.0, 1.0}, 4u);
+    const MacroCells cells(v, 8);
+    const TransferFunction tf = load_transfer_function("ct-bone");
+    const TransferTable table(tf, 0.5f, v.value_min, v.value_max);
+    const std::vector<std::uint8_t> visible = visible_cells(cells, table);
+    const VoxelGrid<std::int16_t> grid(v, v.voxels<std::int16_t>());
+    std::mt19937 rng(5u);
+    std::uniform_real_distribution<float> u(0.0f, 7.999f);   // inside the cell
+    int invisible = 0, visible_count = 0;
+    for (int cz = 0; cz < cells.dims.z; ++cz)
+        for (int cy = 0; cy < cells.dims.y; ++cy)
+            for (int cx = 0; cx < cells.dims.x; ++cx) {
+                const std::size_t c = cells.index({cx, cy, cz});
+                if (visible[c]) { ++visible_count; continue; }
+                ++invisible;
+                for (int n = 0; n < 200; ++n) {
+                    const glm::vec3 p = glm::vec3(cx * 8 + u(rng), cy * 8 + u(rng), cz * 8 + u(rng));
+                    EXPECT_EQ(table.lookup(grid.linear(p)), glm::vec4(0.0f));
+                    EXPECT_EQ(table.lookup(grid.nearest(p)), glm::vec4(0.0f));
+                }
+            }
+    EXPECT_GT(invisible, 10) << "the test volume should have empty cells";
+    EXPECT_GT(visible_count, 0) << "and some visible ones (the blobs)";
+}

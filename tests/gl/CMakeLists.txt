@@ -1,0 +1,16 @@
+# Chapter 07 (docs/07_gpu_raycaster.md): the GL conventions one by one, and the GPU images against
+# the CPU chapters'.  Label gl: every test here needs an OSMesa (llvmpipe) context and fails, never
+# skips, without one.
+vr_add_gtest(test_gl_textures LABEL gl SOURCES test_gl_textures.cpp LIBS ch07_gl)
+
+vr_add_gtest(test_gl_raycaster LABEL gl SOURCES test_gl_raycaster.cpp)
+target_compile_definitions(test_gl_raycaster PRIVATE
+  CH07_PROGRAM="$<TARGET_FILE:ch07_gpu_raycaster>"
+  CH02_PROGRAM="$<TARGET_FILE:ch02_sampling>"
+  VR_SHADER_SOURCE_DIR="${CMAKE_SOURCE_DIR}/shaders"
+  VR_TF_DIR="${CMAKE_SOURCE_DIR}/data/tf")
+add_dependencies(test_gl_raycaster ch07_gpu_raycaster ch02_sampling)
+if(TARGET ch04_front_to_back)
+  target_compile_definitions(test_gl_raycaster PRIVATE CH04_PROGRAM="$<TARGET_FILE:ch04_front_to_back>")
+  add_dependencies(test_gl_raycaster ch04_front_to_back)
+endif()

@@ -1,0 +1,557 @@
+// Chapter 07's program against the CPU chapters, and its failure cases (docs/07_gpu_raycaster.md).
+//
+// CPU vs GPU: ch07 (GLSL on llvmpipe, through OSMesa) and ch02 / ch04 (C++) render the same scene
+// (view, transfer function, step, --ert 0) to float EXRs, and every pixel is compared.  The two
+// walk the same samples with the same arithmetic; what differs is rounding, and the tolerances
+// below are derived from it (see "The tolerance" and docs/07, "CPU against GPU").  Views include
+// ones nothing was tuned on (azimuth 37, elevation -23), an odd-sized volume, an anisotropic one
+// and a camera inside the volume.
+//
+// The tests expect llvmpipe (VR_EXPECT_RENDERER=llvmpipe, unless set otherwise): the precision the
+// tolerances rest on is llvmpipe's (tests/gl/test_gl_textures.cpp measures it).  A machine with
+// no OSMesa context fails these tests with the program's message; nothing skips.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "camera.h"
+#include "chapter_process.h"
+#include "image.h"
+#include "phantoms.h"
+#include "ray_box.h"
+#include "ray_march.h"
+#include "sampler.h"
+#include "transfer_function.h"
+#include "volume_file.h"
+#include "volume_source.h"
+
+namespace {
+
+const std::string kCh07 = CH07_PROGRAM;
+const std::string kCh02 = CH02_PROGRAM;
+const std::string kCranium = VR_CRANIUM_PATH;
+
+class Ch07 : public ::testing::Test {
+protected:
+    void SetUp() override { setenv("VR_EXPECT_RENDERER", "llvmpipe", 0); }
+};
+
+// A file or folder a test writes, removed when the test ends.
+struct Scratch {
+    std::string path;
+    explicit Scratch(std::string p) : path(std::move(p)) {}
+    ~Scratch() { std::error_code error; std::filesystem::remove_all(path, error); }
+};
+
+std::vector<std::string> operator+(std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+}
+
+struct Difference {
+    double max_abs = 0.0;   // over all pixels and channels
+    double rms = 0.0;       // over all pixels and channels
+    int x = 0, y = 0;       // where the maximum is
+};
+
+Difference difference(const Image& a, const Image& b) {
+    Difference d;
+    EXPECT_EQ(a.width, b.width);
+    EXPECT_EQ(a.height, b.height);
+    if (a.rgba.size() != b.rgba.size()) { d.max_abs = INFINITY; return d; }
+    double sum = 0.0;
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x)
+            for (int c = 0; c < 4; ++c) {
+                const double e = std::abs(double(a.at(x, y)[c]) - double(b.at(x, y)[c]));
+                sum += e * e;
+                if (e > d.max_abs) { d.max_abs = e; d.x = x; d.y = y; }
+            }
+    d.rms = std::sqrt(sum / (4.0 * double(a.rgba.size())));
+    return d;
+}
+
+double lit_fraction(const Image& image) {
+    std::size_t lit = 0;
+    for (const glm::vec4& p : image.rgba) lit += (p.r + p.g + p.b) > 0.02f;
+    return double(lit) / double(image.rgba.size());
+}
+
+// ---- the tolerance, pixel by pixel -------------------------------------------------------------
+// Both programs take the same samples, entry + (k + 1/2) step, with the same float formulas, the
+// same TransferTable and the same compositing order.  They differ only by rounding:
+//  (a) the sample positions.  The CPU forms the ray in double, the GPU in float: the direction
+//      differs by <= 4 ulp (normalize, divide by the spacing) = 2.4e-7 relative, i.e. by
+//      2.4e-7 x 1100 = 2.6e-4 voxel at the far side of these scenes (the eye is <= 1100 voxels
+//      away), and the entry point and step products add <= 1e-4: kPositionError = 5e-4 voxel
+//      across the ray.  Where the ray meets its entry (exit) face at an angle theta, that moves
+//      t_near (t_far), so every sample, along the ray by kPositionError / sin(theta).
+//  (b) the texture unit: (p + 0.5) / dims and back adds ulp(dims) <= 3e-5 voxel (inside (a)); the
+//      weights are float for R16 / R32F (test_gl_textures.cpp: < 1e-6 of the texel difference).
+//  (c) the transfer function: an RGBA32F texture of the very same table entries, so no
+//      quantisation; its coordinate's rounding, ulp(4096) = 2.4e-4 of an entry, is added below.
+//      (An RGBA8 table would add up to 1/510 per sample, far more: that is why it is float.)
+//  (d) arithmetic: each "over" step may round differently (FMA contraction): 2 ulp(1) a sample;
+//      the residual step's opacity uses pow on the GPU, expm1/log1p on the CPU: 1e-6.
+// A sample moved by at most dp on each axis changes a trilinear value by at most G dp, with
+// G = sum_i max |v(..., x_i + 1, ...) - v(...)| over the voxels it and its neighbouring cells read
+// (each partial derivative of a trilinear cell is a blend of its edge differences); so
+//     e_k = G_k (kPositionError + shift),  shift = kPositionError (1/sin theta_near + 1/sin theta_far).
+// MIP: the grey value (max - lo) / (hi - lo) moves by at most max_k e_k / (hi - lo).
+// Composite: C = sum_k T_k c_k, A = 1 - prod_k (1 - a_k) (premultiplied c_k <= a_k).  Moving each
+// (c_k, a_k) by at most d_k moves C by at most sum_k T_k 2 d_k, A by sum_k T_k d_k (first order),
+// with d_k = S_k e_k + S_k / index_scale * 2.4e-4, S_k the table's steepest slope (per value
+// unit, over the channels) between v_k - e_k and v_k + e_k.
+// The RMS of |GPU - CPU| must then be at most the RMS of the per-pixel bounds.
+// Pixels whose ray passes within 2 kPositionError of the box's edge may hit on one side and miss
+// on the other (a MIP hit is opaque): those are counted and must be under 0.5% of the image.
+// The tests print the worst ratio error / bound; a texel-centre mistake exceeds it by 100x
+// (NaiveTexelCentresFailTheBound).
+constexpr double kPositionError = 5e-4;   // voxels
+
+struct Scene {
+    std::string name;
+    std::string volume;                   // --volume
+    std::string ray = "composite";        // composite (vs ch04) | max (vs ch02)
+    int width = 160, height = 160;
+    double azimuth = 0.0, elevation = 0.0, distance = 1.0, fov = 30.0;
+
+    std::vector<std::string> args() const {
+        std::vector<std::string> a = {"--volume", volume, "--width", std::to_string(width), "--height",
+                                      std::to_string(height), "--azimuth", std::to_string(azimuth),
+                                      "--elevation", std::to_string(elevation), "--distance",
+                                      std::to_string(distance), "--fov", std::to_string(fov)};
+        if (ray == "max") a = a + std::vector<std::string>{"--ray", "max"};
+        else a = a + std::vector<std::string>{"--ert", "0"};
+        return a;
+    }
+};
+
+// For each voxel (i, j, k): G = G_x + G_y + G_z, G_i the largest difference between neighbours
+// along axis i over voxels i-1 .. i+2 on each axis.  It bounds sum_i |dv/dx_i| for a trilinear
+// sample in cell (i, j, k), or in a neighbouring cell where rounding may push it.
+std::vector<float> local_gradient_bound(const Volume& volume) {
+    const glm::ivec3 n = volume.dims;
+    std::vector<float> total(volume.voxel_count(), 0.0f);
+    for (int along = 0; along < 3; ++along) {
+        std::vector<float> g(volume.voxel_count(), 0.0f);
+        for (int k = 0; k < n.z; ++k)
+            for (int j = 0; j < n.y; ++j)
+                for (int i = 0; i < n.x; ++i) {
+                    glm::ivec3 q(i, j, k);
+                    if (++q[along] >= n[along]) continue;
+                    g[volume.index(i, j, k)] = std::abs(volume.value(q.x, q.y, q.z) - volume.value(i, j, k));
+                }
+        for (int axis = 0; axis < 3; ++axis) {   // separable maximum over a window of 4
+            std::vector<float> out(g.size());
+            for (int k = 0; k < n.z; ++k)
+                for (int j = 0; j < n.y; ++j)
+                    for (int i = 0; i < n.x; ++i) {
+                        const glm::ivec3 c(i, j, k);
+                        float m = 0.0f;
+                        for (int d = -1; d <= 2; ++d) {
+                            glm::ivec3 q = c;
+                            q[axis] = std::clamp(c[axis] + d, 0, n[axis] - 1);
+                            m = std::max(m, g[volume.index(q.x, q.y, q.z)]);
+                        }
+                        out[volume.index(i, j, k)] = m;
+                    }
+            g.swap(out);
+        }
+        for (std::size_t v = 0; v < g.size(); ++v) total[v] += g[v];
+    }
+    return total;
+}
+
+// |d . n| / |d| for the face of the box a point on it lies on (1 when the camera is inside).
+double sin_to_face(const Volume& volume, glm::vec3 p, glm::vec3 d, bool at_camera) {
+    if (at_camera) return 1.0;
+    int axis = 0;
+    double nearest = INFINITY;
+    for (int a = 0; a < 3; ++a) {
+        const double to_face = std::min(std::abs(double(p[a])), std::abs(double(p[a]) - (volume.dims[a] - 1)));
+        if (to_face < nearest) { nearest = to_face; axis = a; }
+    }
+    return std::max(std::abs(double(d[axis])) / double(glm::length(d)), 1e-3);
+}
+
+struct Bounds {
+    std::vector<double> colour, alpha;   // per pixel; negative: a silhouette pixel (no bound)
+    int silhouette = 0;
+};
+
+Bounds error_bounds(const Scene& scene, const Volume& volume) {
+    const std::vector<float> gradient = local_gradient_bound(volume);
+    const double smallest_spacing = std::min({volume.spacing_mm.x, volume.spacing_mm.y, volume.spacing_mm.z});
+    const float step_mm = float(0.5 * smallest_spacing);
+    const TransferFunction tf = load_transfer_function(volume.type == VoxelType::int16 ? "ct-bone" : VR_TF_DIR "/phantom.tf");
+    const TransferTable table(tf, step_mm, volume.value_min, volume.value_max, 4096);
+    const double index_scale = double(table.rgba.size() - 1) / double(table.value_hi - table.value_lo);
+    std::vector<double> entry_slope(table.rgba.size(), 0.0);   // per entry i: max over channels, per value unit
+    for (std::size_t i = 0; i + 1 < table.rgba.size(); ++i)
+        for (int c = 0; c < 4; ++c)
+            entry_slope[i] = std::max(entry_slope[i], std::abs(double(table.rgba[i + 1][c] - table.rgba[i][c])) * index_scale);
+    auto slope_over = [&](double v_lo, double v_hi) {   // S: the steepest slope over [v_lo, v_hi]
+        const double last = double(table.rgba.size() - 1);
+        const int first = int(std::clamp((v_lo - table.value_lo) * index_scale, 0.0, last)) - 1;
+        const int end = int(std::clamp((v_hi - table.value_lo) * index_scale, 0.0, last)) + 1;
+        double s = 0.0;
+        for (int i = std::max(first, 0); i <= std::min(end, int(last)); ++i) s = std::max(s, entry_slope[std::size_t(i)]);
+        return s;
+    };
+    const double window = volume.type == VoxelType::int16 ? 2000.0 : double(volume.value_max - volume.value_min);
+    const Camera camera = orbit_camera(volume.bounds_min_mm(), volume.bounds_max_mm(), scene.azimuth, scene.elevation,
+                                       scene.fov, scene.width, scene.height, scene.distance);
+    const glm::vec3 box_max(volume.dims - 1);
+    const float grow = float(2.0 * kPositionError);
+    std::vector<float> values(volume.voxel_count());   // the CPU's samples, for T_k
+    for (std::size_t v = 0; v < values.size(); ++v) values[v] = visit_voxels(volume, [v](const auto* data) { return float(data[v]); });
+    const VoxelGrid<float> grid(volume, values.data());
+
+    Bounds bounds;
+    bounds.colour.assign(std::size_t(scene.width) * scene.height, 0.0);
+    bounds.alpha = bounds.colour;
+    for (int y = 0; y < scene.height; ++y)
+        for (int x = 0; x < scene.width; ++x) {
+            const std::size_t pixel = std::size_t(y) * scene.width + x;
+            const Ray world_ray = camera.ray_through_pixel(x, y);
+            const glm::vec3 origin(world_ray.origin / volume.spacing_mm), direction(world_ray.direction / volume.spacing_mm);
+            const bool in_grown = intersect_ray_box(origin, direction, glm::vec3(-grow), box_max + grow).hit;
+            const bool in_shrunk = intersect_ray_box(origin, direction, glm::vec3(grow), box_max - grow).hit;
+            if (in_grown != in_shrunk) {
+                bounds.colour[pixel] = bounds.alpha[pixel] = -1.0;
+                ++bounds.silhouette;
+                continue;
+            }
+            const VoxelRay ray = voxel_ray(volume, world_ray);
+            if (!ray.hit) continue;
+            const glm::vec3 exit = ray.entry_voxel + ray.length_mm * ray.direction_voxel;
+            const double shift = kPositionError * (1.0 / sin_to_face(volume, ray.entry_voxel, ray.direction_voxel, ray.t_near_mm <= 0.0f) +
+                                                   1.0 / sin_to_face(volume, exit, ray.direction_voxel, false));
+            const double position_error = kPositionError + shift;
+            double transmittance = 1.0, colour_bound = 0.0, alpha_bound = 0.0, worst_value_error = 0.0;
+            int samples = 0;
+            march(ray, step_mm, [&](glm::vec3 p, float length_mm) {
+                const glm::ivec3 cell = glm::clamp(glm::ivec3(glm::max(p, glm::vec3(0.0f))), glm::ivec3(0), volume.dims - 1);
+                const double value_error = gradient[volume.index(cell.x, cell.y, cell.z)] * position_error;
+                worst_value_error = std::max(worst_value_error, value_error);
+                ++samples;
+                if (scene.ray == "max") return true;
+                const float value = grid.linear_in_box(p);   // chapter 04's sample
+                const glm::vec4 rgba = length_mm < step_mm ? table.lookup_for_length(value, length_mm) : table.lookup(value);
+                const double slope = slope_over(value - value_error, value + value_error);
+                const double d = slope * value_error + slope / index_scale * 2.4e-4;
+                colour_bound += transmittance * 2.0 * d;
+                alpha_bound += transmittance * d;
+                transmittance *= 1.0 - double(rgba.a);
+                return true;
+            });
+            const double arithmetic = samples * 2.0 * 1.1920929e-7 + 1e-6;   // (d)
+            if (scene.ray == "max") {
+                bounds.colour[pixel] = worst_value_error / window + arithmetic;
+                bounds.alpha[pixel] = 0.0;
+            } else {
+                bounds.colour[pixel] = colour_bound + arithmetic;
+                bounds.alpha[pixel] = alpha_bound + arithmetic;
+            }
+        }
+    return bounds;
+}
+
+// Worst ratio |GPU - CPU| / bound over the pixels (silhouette pixels counted apart).
+struct Check {
+    double worst_ratio = 0.0;
+    double max_abs = 0.0, rms = 0.0, rms_bound = 0.0;
+    int x = 0, y = 0, silhouette = 0;
+};
+
+Check check_against_bounds(const Image& gpu, const Image& cpu, const Bounds& bounds) {
+    Check check;
+    check.silhouette = bounds.silhouette;
+    const Difference d = difference(gpu, cpu);
+    check.max_abs = d.max_abs;
+    check.rms = d.rms;
+    double bound_squares = 0.0;
+    for (int y = 0; y < cpu.height; ++y)
+        for (int x = 0; x < cpu.width; ++x) {
+            const std::size_t pixel = std::size_t(y) * cpu.width + x;
+            if (bounds.colour[pixel] < 0.0) { bound_squares += 4.0; continue; }   // silhouette: anything
+            bound_squares += 3.0 * bounds.colour[pixel] * bounds.colour[pixel] + bounds.alpha[pixel] * bounds.alpha[pixel];
+            for (int c = 0; c < 4; ++c) {
+                const double error = std::abs(double(gpu.at(x, y)[c]) - double(cpu.at(x, y)[c]));
+                const double bound = (c == 3 ? bounds.alpha[pixel] : bounds.colour[pixel]) + 1e-7;
+                if (error / bound > check.worst_ratio) { check.worst_ratio = error / bound; check.x = x; check.y = y; }
+            }
+        }
+    check.rms_bound = std::sqrt(bound_squares / (4.0 * double(cpu.rgba.size())));
+    return check;
+}
+
+// Renders the scene with ch07 and with the CPU chapter (ch04 composite, ch02 MIP).
+void render_both(const Scene& scene, Image& gpu, Image& cpu, const std::vector<std::string>& gpu_extra = {},
+                 const std::vector<std::string>& cpu_extra = {}) {
+#ifdef CH04_PROGRAM
+    const std::string cpu_program = scene.ray == "max" ? kCh02 : std::string(CH04_PROGRAM);
+#else
+    ASSERT_EQ(scene.ray, "max") << "ch04_front_to_back is not built: the composite comparison needs it";
+    const std::string cpu_program = kCh02;
+#endif
+    cpu = render_exr(cpu_program, scene.args() + cpu_extra, scene.name + "_cpu");
+    gpu = render_exr(kCh07, scene.args() + gpu_extra, scene.name + "_gpu");
+}
+
+void check_scene(const Scene& scene) {
+    const Volume volume = open_volume(scene.volume);
+    Image gpu, cpu;
+    render_both(scene, gpu, cpu);
+    const Bounds bounds = error_bounds(scene, volume);
+    const Check check = check_against_bounds(gpu, cpu, bounds);
+    std::printf("%s (%s): max |GPU - CPU| %.3g, RMS %.3g (bound %.3g); worst error / bound %.3f at (%d, %d); "
+                "%d silhouette pixels; lit %.1f%%\n",
+                scene.name.c_str(), scene.ray.c_str(), check.max_abs, check.rms, check.rms_bound, check.worst_ratio,
+                check.x, check.y, check.silhouette, 100.0 * lit_fraction(cpu));
+    EXPECT_LE(check.worst_ratio, 1.0) << scene.name << " at (" << check.x << ", " << check.y << ")";
+    EXPECT_LE(check.rms, check.rms_bound) << scene.name;
+    EXPECT_LE(check.silhouette, scene.width * scene.height / 200) << scene.name;
+    EXPECT_GT(lit_fraction(cpu), 0.01) << scene.name << ": the scene should show something";
+}
+
+// ---- the scenes --------------------------------------------------------------------------------------
+// The benchmark's view (front), one nothing was tuned on (azimuth 37, elevation -23), the camera
+// inside the volume, an anisotropic phantom, an odd-sized volume from a file.
+Scene ct(const std::string& name, const std::string& ray) { Scene s; s.name = name; s.volume = kCranium; s.ray = ray; return s; }
+Scene untuned(Scene s) { s.azimuth = 37.0; s.elevation = -23.0; s.height = 120; return s; }
+Scene inside(Scene s) { s.distance = 0.1; s.fov = 90.0; return s; }
+
+// An odd-sized int16 volume (33 x 20 x 17, anisotropic spacing) written to a file: rows of 66
+// bytes, so GL_UNPACK_ALIGNMENT matters, and the texel-centre rule on every axis.
+std::string odd_volume_path() {
+    const std::string path = test_output_path("odd_33x20x17.nrrd");
+    Volume volume = make_volume("odd", glm::ivec3(33, 20, 17), glm::dvec3(1.1, 0.7, 1.9), VoxelType::int16);
+    for (int k = 0; k < 17; ++k)
+        for (int j = 0; j < 20; ++j)
+            for (int i = 0; i < 33; ++i) {
+                const double r = std::hypot(i - 16.0, j * 0.6 - 6.0, k - 8.0);
+                volume.voxels<std::int16_t>()[volume.index(i, j, k)] =
+                    std::int16_t(r < 7.0 ? 300 + 90 * ((i * 7 + j * 3 + k) % 11) : -1000 + 10 * (i % 5));
+            }
+    volume.update_value_range();
+    write_nrrd(volume, path);
+    return path;
+}
+
+Scene phantom(const std::string& name, const std::string& volume, const std::string& ray) {
+    Scene s; s.name = name; s.volume = volume; s.ray = ray; return s;
+}
+
+TEST_F(Ch07, CompositeMatchesChapter04OnTheCtFront) { check_scene(ct("ct_front", "composite")); }
+TEST_F(Ch07, CompositeMatchesChapter04OnTheCtUntunedView) { check_scene(untuned(ct("ct_untuned", "composite"))); }
+TEST_F(Ch07, CompositeMatchesChapter04WithTheCameraInsideTheCt) { check_scene(inside(ct("ct_inside", "composite"))); }
+TEST_F(Ch07, CompositeMatchesChapter04OnSheppLogan) { check_scene(untuned(phantom("shepp_logan", "shepp-logan:64", "composite"))); }
+TEST_F(Ch07, CompositeMatchesChapter04OnAnAnisotropicPhantom) { check_scene(untuned(phantom("aniso", "aniso-sphere:33", "composite"))); }
+TEST_F(Ch07, CompositeMatchesChapter04OnAnOddSizedVolume) {
+    const Scratch file(odd_volume_path());
+    check_scene(untuned(phantom("odd", file.path, "composite")));
+}
+TEST_F(Ch07, CompositeMatchesChapter04OnAnOddPhantomFromInside) { check_scene(inside(untuned(phantom("box_inside", "box:33", "composite")))); }
+
+TEST_F(Ch07, MipMatchesChapter02OnTheCtFront) { check_scene(ct("ct_front_mip", "max")); }
+TEST_F(Ch07, MipMatchesChapter02OnTheCtUntunedView) { check_scene(untuned(ct("ct_untuned_mip", "max"))); }
+TEST_F(Ch07, MipMatchesChapter02WithTheCameraInsideTheCt) { check_scene(inside(ct("ct_inside_mip", "max"))); }
+TEST_F(Ch07, MipMatchesChapter02OnAnAnisotropicPhantom) { check_scene(untuned(phantom("aniso_mip", "aniso-sphere:33", "max"))); }
+TEST_F(Ch07, MipMatchesChapter02OnAnOddSizedVolume) {
+    const Scratch file(odd_volume_path());
+    check_scene(untuned(phantom("odd_mip", file.path, "max")));
+}
+
+// The bound is not loose enough to hide a real mistake: the texture coordinate p / dims (the half
+// texel forgotten: every sample half a voxel off) breaks it many times over.
+TEST_F(Ch07, NaiveTexelCentresFailTheBound) {
+    const Scratch scratch(test_output_path("naive_shaders"));
+    const std::filesystem::path dir = scratch.path;
+    std::filesystem::create_directories(dir);
+    std::filesystem::copy_file(std::filesystem::path(VR_SHADER_SOURCE_DIR) / "07_raycast.vert", dir / "07_raycast.vert");
+    std::ifstream in(std::filesystem::path(VR_SHADER_SOURCE_DIR) / "07_raycast.frag");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string centred = "(p_voxel + 0.5) * texel_size";
+    ASSERT_NE(text.find(centred), std::string::npos);
+    text.replace(text.find(centred), centred.size(), "p_voxel * texel_size");
+    std::ofstream(dir / "07_raycast.frag") << text;
+    const Scene scene = untuned(phantom("naive", "shepp-logan:64", "composite"));
+    setenv("VR_SHADER_DIR", dir.c_str(), 1);
+    Image gpu, cpu;
+    render_both(scene, gpu, cpu);
+    unsetenv("VR_SHADER_DIR");
+    const Check check = check_against_bounds(gpu, cpu, error_bounds(scene, open_volume(scene.volume)));
+    std::printf("naive texel mapping: worst error / bound %.1f\n", check.worst_ratio);
+    EXPECT_GT(check.worst_ratio, 10.0);
+}
+
+// ---- nearest reconstruction (texelFetch) -----------------------------------------------------------
+// Nearest has no bound of the kind above: a sample within rounding of a tie between two voxels
+// (x + 0.5 an integer) reads one voxel on the CPU and the other on the GPU, and the pixel jumps by
+// that voxel difference.  Ties are rare (positions differ by ~1e-5 voxel, so about 1 sample in
+// 3e4 is that close), so we require that at most 1% of the pixels differ by more than 1e-5 and
+// that the rest agree; a wrong rounding rule (floor for round) moves every other sample and
+// fails by far.
+void check_nearest(const Scene& scene) {
+    Image gpu, cpu_nearest;
+    render_both(scene, gpu, cpu_nearest, {"--interp", "nearest"}, {"--interp", "nearest"});
+    std::size_t differing = 0;
+    ASSERT_EQ(gpu.rgba.size(), cpu_nearest.rgba.size());
+    for (std::size_t n = 0; n < gpu.rgba.size(); ++n)
+        for (int c = 0; c < 4; ++c)
+            if (std::abs(gpu.rgba[n][c] - cpu_nearest.rgba[n][c]) > 1e-5f) { ++differing; break; }
+    const double fraction = double(differing) / double(gpu.rgba.size());
+    std::printf("%s (%s, nearest): %.3f%% of the pixels differ by more than 1e-5\n", scene.name.c_str(),
+                scene.ray.c_str(), 100.0 * fraction);
+    EXPECT_LE(fraction, 0.01) << scene.name;
+    EXPECT_GT(lit_fraction(gpu), 0.01);
+}
+
+TEST_F(Ch07, NearestMatchesChapter04) { check_nearest(untuned(ct("ct_nearest", "composite"))); }
+TEST_F(Ch07, NearestMipMatchesChapter02) { check_nearest(untuned(ct("ct_nearest_mip", "max"))); }
+
+// llvmpipe runs each pixel's fragment once, whatever its thread count (--threads sets
+// LP_NUM_THREADS): the image is the same to the bit.
+TEST_F(Ch07, ThreadCountDoesNotChangeTheImage) {
+    const std::vector<std::string> args = untuned(ct("threads", "composite")).args();
+    const Image one = render_exr(kCh07, args + std::vector<std::string>{"--threads", "1"}, "threads_1");
+    const Image three = render_exr(kCh07, args + std::vector<std::string>{"--threads", "3"}, "threads_3");
+    EXPECT_EQ(difference(one, three).max_abs, 0.0);
+}
+
+// ---- skipping empty space leaves the image as it was ---------------------------------------------
+// Only samples that cannot change the pixel are skipped, at unchanged positions: the images with
+// and without skipping are equal to float rounding (the same arithmetic in another order: none).
+TEST_F(Ch07, SkippingEmptySpaceChangesNothing) {
+    for (const std::string ray : {"composite", "max"}) {
+        const std::vector<std::string> args = untuned(ct("skip", ray)).args();
+        const Image on = render_exr(kCh07, args, "skip_on_" + ray);
+        const Image off = render_exr(kCh07, args + std::vector<std::string>{"--skip", "off"}, "skip_off_" + ray);
+        const Difference d = difference(on, off);
+        EXPECT_LE(d.max_abs, 1e-6) << ray;
+        EXPECT_GT(lit_fraction(on), 0.05) << ray;
+    }
+}
+
+// ---- the size limit ----------------------------------------------------------------------------------
+// Over GL_MAX_3D_TEXTURE_SIZE (here lowered to 17 through VR_MAX_3D_TEXTURE_SIZE) the volume is
+// downsampled with a message, never a GL error and a black image: sphere:33 becomes sphere:17.
+TEST_F(Ch07, AVolumeOverTheTextureLimitIsDownsampledWithAMessage) {
+    const std::vector<std::string> view = {"--width", "96", "--height", "96", "--azimuth", "37", "--elevation", "-23",
+                                           "--step", "3"};
+    setenv("VR_MAX_3D_TEXTURE_SIZE", "17", 1);
+    std::string output;
+    const Image downsampled = render_exr(kCh07, std::vector<std::string>{"--volume", "sphere:33", "--ray", "max"} + view,
+                                         "limit_17", &output);
+    unsetenv("VR_MAX_3D_TEXTURE_SIZE");
+    EXPECT_NE(output.find("over GL_MAX_3D_TEXTURE_SIZE 17: downsampled to 17 x 17 x 17"), std::string::npos) << output;
+    const Image coarse = render_exr(kCh07, std::vector<std::string>{"--volume", "sphere:17", "--ray", "max"} + view, "sphere_17");
+    EXPECT_LE(difference(downsampled, coarse).max_abs, 1e-6);
+    EXPECT_GT(lit_fraction(downsampled), 0.1);
+}
+
+// The real limit of the driver (2048 on llvmpipe): a 2049 x 2 x 3 file.
+TEST_F(Ch07, AVolumeOverTheDriversLimitRendersWithAMessage) {
+    const Scratch file(test_output_path("long_2049x2x3.nrrd"));
+    const std::string& path = file.path;
+    Volume volume = make_volume("long", glm::ivec3(2049, 2, 3), glm::dvec3(0.1, 20.0, 20.0), VoxelType::uint16);
+    for (std::size_t n = 0; n < volume.voxel_count(); ++n) volume.voxels<std::uint16_t>()[n] = std::uint16_t(1000 + n % 1000);
+    volume.update_value_range();
+    write_nrrd(volume, path);
+    std::string output;
+    const Image image = render_exr(kCh07, {"--volume", path, "--ray", "max", "--width", "64", "--height", "64"}, "long", &output);
+    EXPECT_NE(output.find("over GL_MAX_3D_TEXTURE_SIZE"), std::string::npos) << output;
+    EXPECT_GT(lit_fraction(image), 0.02);
+}
+
+// ---- failures are loud -------------------------------------------------------------------------------
+// A shader with a syntax error (a broken copy through VR_SHADER_DIR): FILE:LINE: error, non-zero
+// exit, no image.
+TEST_F(Ch07, AShaderSyntaxErrorNamesTheFileAndLine) {
+    const Scratch scratch(test_output_path("broken_shaders"));
+    const std::filesystem::path dir = scratch.path;
+    std::filesystem::create_directories(dir);
+    for (const char* name : {"07_raycast.vert", "07_raycast.frag"})
+        std::filesystem::copy_file(std::filesystem::path(VR_SHADER_SOURCE_DIR) / name, dir / name);
+    std::vector<std::string> lines;
+    {
+        std::ifstream in(dir / "07_raycast.frag");
+        for (std::string line; std::getline(in, line);) lines.push_back(line);
+    }
+    std::size_t broken_line = 0;   // 1-based: the line of the table lookup's index
+    for (std::size_t n = 0; n < lines.size() && broken_line == 0; ++n)
+        if (lines[n].find("float u = ") != std::string::npos) broken_line = n + 1;
+    ASSERT_GT(broken_line, 0u);
+    lines[broken_line - 1] = "    this is not GLSL; " + lines[broken_line - 1];
+    {
+        std::ofstream out(dir / "07_raycast.frag");
+        for (const auto& line : lines) out << line << "\n";
+    }
+    const std::string image = test_output_path("broken.png");
+    setenv("VR_SHADER_DIR", dir.c_str(), 1);
+    const ProgramResult result = run_program(kCh07, {"--volume", "sphere:16", "--out", image});
+    unsetenv("VR_SHADER_DIR");
+    EXPECT_NE(result.exit_code, 0) << result.output;
+    const std::string where = (dir / "07_raycast.frag").string() + ":" + std::to_string(broken_line) + ":";
+    EXPECT_NE(result.output.find(where), std::string::npos) << "expected " << where << " in:\n" << result.output;
+    EXPECT_FALSE(std::filesystem::exists(image));
+}
+
+// VR_EXPECT_RENDERER names the renderer the tests' tolerances are for: another one is an error.
+TEST_F(Ch07, AnUnexpectedRendererIsAnError) {
+    const std::string image = test_output_path("renderer.png");
+    setenv("VR_EXPECT_RENDERER", "NoSuchGpu", 1);
+    const ProgramResult result = run_program(kCh07, {"--volume", "sphere:16", "--out", image});
+    setenv("VR_EXPECT_RENDERER", "llvmpipe", 1);
+    EXPECT_NE(result.exit_code, 0);
+    EXPECT_NE(result.output.find("VR_EXPECT_RENDERER=NoSuchGpu but GL_RENDERER is 'llvmpipe"), std::string::npos) << result.output;
+    EXPECT_FALSE(std::filesystem::exists(image));
+    const ProgramResult fine = run_program(kCh07, {"--volume", "sphere:16", "--out", image});
+    EXPECT_EQ(fine.exit_code, 0) << fine.output;
+    EXPECT_NE(fine.output.find("GL_RENDERER llvmpipe"), std::string::npos) << fine.output;
+    std::filesystem::remove(image);
+}
+
+TEST_F(Ch07, BadOptionsAreOneLineErrors) {
+    const std::string image = test_output_path("bad.png");
+    const std::vector<std::vector<std::string>> cases = {
+        {"--grey", "2000,0"}, {"--window-frames", "3"}, {"--tf", "/no/such.tf"}, {"--volume", "/no/such.nrrd"},
+        {"--ray", "sum"}, {"--window", "--frames", "3"}};
+    for (const auto& bad : cases) {
+        const ProgramResult result = run_program(kCh07, std::vector<std::string>{"--volume", "sphere:16", "--out", image} + bad);
+        EXPECT_NE(result.exit_code, 0) << bad[0];
+        EXPECT_NE(result.output.find("error"), std::string::npos) << bad[0] << ": " << result.output;
+        EXPECT_FALSE(std::filesystem::exists(image)) << bad[0];
+    }
+}
+
+// ---- the window -------------------------------------------------------------------------------------
+// --window under Xvfb (Mesa's GLX, llvmpipe again): 3 frames, the screenshot, exit; it must equal
+// the headless image (same renderer, same shader, same float framebuffer).
+TEST_F(Ch07, TheWindowRendersWhatHeadlessRenders) {
+    const std::vector<std::string> args = {"--volume", kCranium, "--width", "200", "--height", "150", "--azimuth", "37",
+                                           "--elevation", "-23"};
+    const Image headless = render_exr(kCh07, args, "headless");
+    const std::string path = test_output_path("window.exr");
+    std::vector<std::string> window_args = std::vector<std::string>{"-a", "-s", "-screen 0 1024x768x24", kCh07} + args;
+    window_args = window_args + std::vector<std::string>{"--window", "--window-frames", "3", "--out", path};
+    const ProgramResult result = run_program("xvfb-run", window_args);
+    ASSERT_EQ(result.exit_code, 0) << "xvfb-run " << kCh07 << " --window failed (is xvfb installed?):\n" << result.output;
+    const Image window = read_image(path);
+    const Difference d = difference(window, headless);
+    EXPECT_LE(d.max_abs, 1e-6) << "window and headless differ at (" << d.x << ", " << d.y << ")";
+    EXPECT_GT(lit_fraction(window), 0.05);
+    std::filesystem::remove(path);
+}
+
+}  // namespace

@@ -1,0 +1,71 @@
+# Hardening (docs/hardening.md): fuzz regressions, bad input end to end, resource limits, atomic
+# output and SIGINT, determinism across --threads.  ctest -L hardening (and -L determinism).
+vr_add_gtest(test_parser_regressions LABEL "hardening;unit" SOURCES test_parser_regressions.cpp)
+
+add_executable(images_identical images_identical.cpp)
+target_link_libraries(images_identical PRIVATE common)
+
+set(hardening_scripts ${CMAKE_CURRENT_SOURCE_DIR})
+set(hardening_work ${CMAKE_CURRENT_BINARY_DIR}/work)
+
+# vr_add_hardening_test(NAME SCRIPT ARGS ... [LABELS l ...] [TIMEOUT s]): runs `sh SCRIPT ARGS`;
+# exit 77 means "cannot run here" (skipped).
+function(vr_add_hardening_test name script)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "ARGS;LABELS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  add_test(NAME hardening.${name} COMMAND sh ${hardening_scripts}/${script} ${ARG_ARGS})
+  set_tests_properties(hardening.${name} PROPERTIES LABELS "hardening;${ARG_LABELS}"
+                       SKIP_RETURN_CODE 77 TIMEOUT ${ARG_TIMEOUT})
+endfunction()
+
+# ---- chapter 01 end to end: bad input, resource limits, atomic output ----------------------------
+if(TARGET ch01_rays_and_boxes)
+  set(ch01 $<TARGET_FILE:ch01_rays_and_boxes>)
+  execute_process(COMMAND sh ${hardening_scripts}/bad_input.sh - - list
+                  OUTPUT_VARIABLE bad_input_cases OUTPUT_STRIP_TRAILING_WHITESPACE)
+  string(REGEX REPLACE "[ \n]+" ";" bad_input_cases "${bad_input_cases}")
+  foreach(case IN LISTS bad_input_cases)
+    vr_add_hardening_test(bad_input.${case} bad_input.sh
+      ARGS ${ch01} ${hardening_work}/bad_input.${case} ${case})
+  endforeach()
+  foreach(case huge_header short_claim volume_too_big image_too_big)
+    vr_add_hardening_test(limits.${case} resource_limits.sh
+      ARGS ${ch01} ${hardening_work}/limits.${case} ${case})
+  endforeach()
+  vr_add_hardening_test(output.failed_run atomic_output.sh
+    ARGS ${ch01} ${hardening_work}/output.failed_run failed_run)
+  vr_add_hardening_test(output.sigint_write atomic_output.sh
+    ARGS ${ch01} ${hardening_work}/output.sigint_write sigint_write TIMEOUT 300)
+endif()
+
+# ---- every CPU chapter that exists: determinism, and SIGINT during a long render -----------------
+# Chapters 01-06 run on the CPU; chapter NN's target is chNN_<folder name without NN_>.
+foreach(number 01 02 03 04 05 06)
+  file(GLOB folder LIST_DIRECTORIES true "${CMAKE_SOURCE_DIR}/chapters/${number}_*")
+  if(NOT folder)
+    continue()
+  endif()
+  get_filename_component(folder_name "${folder}" NAME)
+  string(REGEX REPLACE "^[0-9][0-9]_" "" topic "${folder_name}")
+  set(chapter ch${number}_${topic})
+  if(NOT TARGET ${chapter})
+    continue()
+  endif()
+  vr_add_hardening_test(determinism.${chapter} determinism.sh
+    ARGS $<TARGET_FILE:${chapter}> $<TARGET_FILE:images_identical> ${hardening_work}/determinism.${chapter}
+         ${CRANIUM_PATH}
+    LABELS determinism TIMEOUT 600)
+  vr_add_hardening_test(output.sigint_render.${chapter} atomic_output.sh
+    ARGS $<TARGET_FILE:${chapter}> ${hardening_work}/output.sigint_render.${chapter} sigint_render
+    TIMEOUT 300)
+  # Volumes that read but frame badly (a point or infinite box crashed ch02 and ch03): every
+  # chapter must refuse them in one line.  Chapter 01 runs every case above.
+  if(NOT number STREQUAL "01")
+    foreach(case single_voxel flat_axis tiny_spacing huge_spacing all_nan corrupt_gzip)
+      vr_add_hardening_test(bad_input.${chapter}.${case} bad_input.sh
+        ARGS $<TARGET_FILE:${chapter}> ${hardening_work}/bad_input.${chapter}.${case} ${case})
+    endforeach()
+  endif()
+endforeach()
