@@ -24,12 +24,14 @@ constexpr std::uint32_t pcg_hash(std::uint32_t v) {
     return (word >> 22u) ^ word;
 }
 
+// [quote:pixel_jitter] the jitter offset of a pixel: a hash of (x, y), never of time
 // The jitter offset of pixel (x, y), in [0, 1): the top 24 bits of a nested hash, scaled by
 // 2^-24 so the float is exact and never reaches 1.
 inline float pixel_jitter(int x, int y, std::uint32_t seed = 0u) {
     const std::uint32_t h = pcg_hash(std::uint32_t(x) + pcg_hash(std::uint32_t(y) + pcg_hash(seed)));
     return float(h >> 8u) * (1.0f / 16777216.0f);
 }
+// [/quote:pixel_jitter]
 
 // march() with the sample of each step at fraction `offset` of it instead of its midpoint:
 // full steps at entry + (k + offset) step_voxel, the residual step's sample at

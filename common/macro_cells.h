@@ -2,11 +2,11 @@
 // space").
 //
 // 1. The volume is cut into cells of B^3 voxels.  In voxel coordinates cell c spans [B c, B (c+1))
-//    on each axis.  Each cell stores the smallest and largest value over the voxels a sample
-//    inside it can read: voxels B c ... B (c + 1) (trilinear reads floor(p) and floor(p) + 1: the
-//    +1 border), and for the last cell, which may hold only the last layer, the layer before it
-//    too (VoxelGrid keeps i0 + 1 inside the volume).  Every value a sample in the cell can take,
-//    nearest or trilinear, lies in [min, max].
+//    on each axis.  Each cell stores the smallest and largest voxel value over voxels B c - 1 ...
+//    B (c + 1) + 1: the voxels its own samples read (trilinear reads floor(p) and floor(p) + 1:
+//    the +1 border) and one voxel more on each side, so that a sample the walk below attributes
+//    to the cell by its t, which rounding may put a hair outside (about 1e-4 voxel), is still
+//    covered.  Every value such a sample can take, nearest or trilinear, lies in [min, max].
 // 2. For compositing, a cell is visible when the transfer-function table has a non-zero entry
 //    anywhere over [min, max] (a prefix count over the table: O(1) per cell).  An invisible
 //    cell's samples would all look up exactly (0, 0, 0, 0) and change nothing, so skipping them
@@ -14,9 +14,9 @@
 // 3. A 3D DDA (Amanatides and Woo 1987) walks the cells a ray crosses, in order, with each cell's
 //    interval [t_enter, t_exit] in mm from the ray's entry point, the t of march().  The ray keeps
 //    chapter 04's samples; skipping a cell leaves out the samples whose t falls in its interval,
-//    it never moves one.  Rounding can put a sample near a face on the other side of it, so the
-//    skipped run is trimmed until its first and last samples' own positions lie in the cell:
-//    positions are monotone along each axis, so then every sample between does too.
+//    it never moves one.
+// 4. Leaping: from a cell far from any visible one the walk jumps across the whole empty box
+//    around it (step 4 below).
 #pragma once
 
 #include <algorithm>
@@ -49,8 +49,8 @@ struct MacroCells {
                 for (int cy = 0; cy < dims.y; ++cy)
                     for (int cx = 0; cx < dims.x; ++cx) {
                         const glm::ivec3 c(cx, cy, cz);
-                        const glm::ivec3 lo = glm::max(glm::min(c * cell_voxels, volume.dims - 2), glm::ivec3(0));
-                        const glm::ivec3 hi = glm::min((c + 1) * cell_voxels, volume.dims - 1);
+                        const glm::ivec3 lo = glm::max(c * cell_voxels - 1, glm::ivec3(0));
+                        const glm::ivec3 hi = glm::min((c + 1) * cell_voxels + 1, volume.dims - 1);
                         float v_min = INFINITY, v_max = -INFINITY;
                         for (int k = lo.z; k <= hi.z; ++k)
                             for (int j = lo.y; j <= hi.y; ++j)
@@ -153,7 +153,8 @@ struct CellWalk {
 // Step 4, leaping (the "proximity clouds" of Cohen and Sheffer 1994): per cell, the Chebyshev
 // distance in cells to the nearest cell that must be sampled (0 for those), at most 255.  Every
 // cell within d - 1 of a cell at distance d may be skipped, so a ray in it can leap straight to
-// where it leaves the box of (2d - 1)^3 cells around it (trimmed like a cell's run).  Two raster passes over the 26
+// where it leaves the box of (2d - 1)^3 cells around it.  A sample the leap leaves out lies in
+// the box to rounding, so in the footprint (step 1) of one of its cells.  Two raster passes over the 26
 // neighbours compute the distance exactly (Rosenfeld and Pfaltz's chessboard transform).
 inline std::vector<std::uint8_t> empty_distance(const MacroCells& cells, const std::vector<std::uint8_t>& sampled) {
     const glm::ivec3 n = cells.dims;
@@ -203,10 +204,9 @@ struct MarchSamples {
     float length_mm(int k) const { return k < steps.full_steps ? step_mm : steps.residual_mm; }
 };
 
-// A leap costs about as much as walking ten cells (a fresh start of the DDA, the box's faces, the
-// trimming), so the walk leaps only from cells at least this far from the nearest one to sample:
-// the box is then 7^3 cells or more, and the ray crosses at least 3 of them (measured on the CT:
-// distance 4 beats 2 and 6; docs/06, "Leaping").
+// A leap costs several steps of the walk (a fresh start of the DDA, the box's faces), so the walk
+// leaps only from cells at least this far from the nearest one to sample: the box is then 7^3
+// cells or more, and the ray crosses at least 3 of them (docs/06, "Leaping").
 constexpr int kLeapDistance = 4;
 
 // march() with skipping.  For each cell of the walk, skip_cell(cell index) says whether its
@@ -219,63 +219,42 @@ inline void march_skipping(const MacroCells& cells, const MarchSamples& samples,
     const VoxelRay& ray = samples.ray;
     const int full = samples.steps.full_steps, count = samples.count;
     const float steps_per_mm = 1.0f / samples.step_mm;
-    auto count_before = [&](float t) {            // samples with t_k < t (to rounding; see below)
+    auto count_before = [&](float t) {            // samples with t_k < t, to rounding (step 1)
         if (t >= ray.length_mm) return count;
         const int n = int(std::clamp(std::ceil(t * steps_per_mm - 0.5f), 0.0f, float(full)));
         return n == full && count > full && samples.t_residual < t ? count : n;
     };
     const float side = float(cells.cell_voxels);
-    auto inside = [&](int k, glm::vec3 lo, glm::vec3 hi) {   // sample k's own position in [lo, hi)
-        const glm::vec3 p = samples.position(k);
-        return p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x < hi.x && p.y < hi.y && p.z < hi.z;
-    };
-    // Rounding may attribute a sample next to a face to the wrong side of it: a run of samples
-    // to skip is trimmed until its first and last lie in the box (then all between do, since
-    // positions are monotone along each axis).  Returns the first sample after the skipped run.
-    int k = 0;
-    bool go = true;
-    auto skip_run = [&](int end, glm::vec3 lo, glm::vec3 hi) {
-        int first = k, last = end;
-        while (first < last && !inside(first, lo, hi)) ++first;
-        while (last > first && !inside(last - 1, lo, hi)) --last;
-        if (first == last) return false;          // nothing surely inside: take them as usual
-        if (first > k && !(go = take(k, first))) return true;
-        k = last;                                 // [last, end) are left for what follows
-        return true;
-    };
     const CellWalk walk(cells, ray);
+    int k = 0;                                    // the next sample not yet taken or skipped
+    bool go = true;
     float t_start = 0.0f;
+    // [quote:march_skipping] the walk: leap across empty boxes, skip invisible cells, take the rest
     for (bool leaped = true; leaped && go;) {
         leaped = false;
         walk.walk(t_start, [&](glm::ivec3 c, std::size_t cell, float, float t_exit) {
             if (distance && (*distance)[cell] >= kLeapDistance) {   // leap across the empty box around c
                 const int r = (*distance)[cell] - 1;
-                glm::vec3 lo, hi;
-                float t_leave = ray.length_mm;
-                for (int axis = 0; axis < 3; ++axis) {
-                    lo[axis] = float(std::max(c[axis] - r, 0)) * side;
-                    hi[axis] = float(std::min(c[axis] + r + 1, cells.dims[axis])) * side;
-                    if (walk.step[axis] != 0)
-                        t_leave = std::min(t_leave, ((walk.step[axis] > 0 ? hi : lo)[axis] - ray.entry_voxel[axis]) *
-                                                        walk.per_direction[axis]);
-                }
-                if (t_leave > t_exit && skip_run(std::max(k, count_before(t_leave)), lo, hi)) {
+                float t_leave = ray.length_mm;    // where the ray leaves the box of cells c +- r
+                for (int axis = 0; axis < 3; ++axis)
+                    if (walk.step[axis] != 0) {
+                        const int face = walk.step[axis] > 0 ? std::min(c[axis] + r + 1, cells.dims[axis])
+                                                             : std::max(c[axis] - r, 0);
+                        t_leave = std::min(t_leave, (float(face) * side - ray.entry_voxel[axis]) * walk.per_direction[axis]);
+                    }
+                if (t_leave > t_exit) {
+                    k = std::max(k, count_before(t_leave));
                     t_start = t_leave;
-                    leaped = go && t_leave < ray.length_mm;
+                    leaped = t_leave < ray.length_mm;
                     return false;                 // restart the walk where the ray leaves the box
                 }
             }
             const int end = std::max(k, count_before(t_exit));
-            if (end == k) return true;
-            if (!skip_cell(cell)) {
-                go = take(k, end);
-                k = end;
-                return go;
-            }
-            const glm::vec3 lo(float(c.x) * side, float(c.y) * side, float(c.z) * side);
-            skip_run(end, lo, lo + side);
+            if (end > k && !skip_cell(cell)) go = take(k, end);
+            k = end;
             return go;
         });
     }
     if (go && k < count) take(k, count);
+    // [/quote:march_skipping]
 }

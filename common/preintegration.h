@@ -55,6 +55,7 @@ struct PreIntegrationTable {
             const float f = u - float(i);
             return table[std::size_t(i)] + f * (table[std::size_t(i) + 1] - table[std::size_t(i)]);
         };
+        // [quote:preintegration_entry] one table entry: the segment cut into a sub-step per bin, composited exactly
         rgba.assign(std::size_t(N) * std::size_t(N), glm::vec4(0.0f));
         for (int back = 0; back < N; ++back)
             for (int front = 0; front < N; ++front) {
@@ -75,6 +76,7 @@ struct PreIntegrationTable {
                 rgba[std::size_t(front) + std::size_t(N) * std::size_t(back)] =
                     glm::vec4(glm::vec3(c), float(1.0 - transmittance));
             }
+        // [/quote:preintegration_entry]
         index_scale_ = float(N - 1) / (value_hi - value_lo);
     }
 

@@ -132,7 +132,8 @@ TransferFunction load_transfer_function(const std::string& preset_or_path) {
 TransferTable::TransferTable(const TransferFunction& tf, float step, float lo, float hi, int entries,
                              bool correct_opacity)
     // An empty range (a constant volume) is widened by 1, or by one float step where lo + 1 == lo.
-    : value_lo(lo), value_hi(hi > lo ? hi : std::max(lo + 1.0f, std::nextafter(lo, INFINITY))), step_mm(step) {
+    : value_lo(lo), value_hi(hi > lo ? hi : std::max(lo + 1.0f, std::nextafter(lo, INFINITY))),
+      step_mm(step) {
     opacity_corrected = correct_opacity;
     entries = std::max(entries, 2);
     rgba.resize(std::size_t(entries));

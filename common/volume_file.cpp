@@ -151,7 +151,8 @@ void check_raw_length(const std::string& path, std::istream& in, std::uint64_t b
     const std::streamoff end = in.tellg();
     in.seekg(start);
     const std::uint64_t available = end > start ? std::uint64_t(end - start) : 0;
-    const std::string counts = ": " + std::to_string(available) + " bytes, expected " + std::to_string(bytes);
+    const std::string counts =
+        ": " + std::to_string(available) + " bytes, expected " + std::to_string(bytes);
     if (available < bytes) fail(path, "data shorter than sizes x type" + counts);
     if (available > bytes) fail(path, "data longer than sizes x type" + counts);
 }
@@ -306,8 +307,9 @@ std::vector<std::string> three_words(const std::string& path, const std::string&
 void check_at_least_two(const std::string& path, glm::ivec3 dims) {
     for (int a = 0; a < 3; ++a)
         if (dims[a] < 2)
-            fail(path, "sizes: " + std::to_string(dims[a]) + " voxel along axis " + std::to_string(a + 1) +
-                           "; at least 2 are needed (the box runs between the first and last voxel centres)");
+            fail(path, "sizes: " + std::to_string(dims[a]) + " voxel along axis " +
+                           std::to_string(a + 1) + "; at least 2 are needed (the box runs between "
+                           "the first and last voxel centres)");
 }
 
 glm::ivec3 parse_sizes(const std::string& path, const std::string& text) {
@@ -327,8 +329,8 @@ void check_spacing_range(const std::string& path, glm::dvec3 spacing) {
     for (int a = 0; a < 3; ++a)
         if (spacing[a] < kMinSpacingMm || spacing[a] > kMaxSpacingMm) {
             char text[160];
-            std::snprintf(text, sizeof text, "spacing %g mm along axis %d is outside [%g, %g] mm", spacing[a],
-                          a + 1, kMinSpacingMm, kMaxSpacingMm);
+            std::snprintf(text, sizeof text, "spacing %g mm along axis %d is outside [%g, %g] mm",
+                          spacing[a], a + 1, kMinSpacingMm, kMaxSpacingMm);
             fail(path, text);
         }
 }

@@ -16,7 +16,7 @@ cmake --build --preset fuzz -j "$JOBS"
 
 RUNS="$ROOT/build/fuzz/runs"
 for t in $TARGETS; do
-  rm -rf "$RUNS/$t/crash-"* "$RUNS/$t/leak-"* "$RUNS/$t/timeout-"* "$RUNS/$t/oom-"* 2>/dev/null || true
+  rm -f "$RUNS/$t/crash-"* "$RUNS/$t/leak-"* "$RUNS/$t/timeout-"* "$RUNS/$t/oom-"* "$RUNS/$t/status" "$RUNS/$t/log"
   mkdir -p "$RUNS/$t/corpus"
 done
 

@@ -11,6 +11,7 @@
 // And chapter 02's maximum intensity projection (--ray max), jittered too.
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -93,7 +94,7 @@ glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, glm::vec3 vie
     // [/quote:preintegrated_loop]
     march_with_offset(ray, context.step_mm, offset, [&](glm::vec3 p, float length_mm) {
         ++samples;
-        // An invisible cell: no sample in it can reach the first visible value (eq. 6); the half
+        // An invisible cell: no sample in it can reach the first visible value (docs/04, eq. 6); the half
         // table entry of margin in invisible_below covers the rounding of interpolation.
         if (context.cell_max && context.cell_max[cell_index(p)] < context.table->invisible_below) return true;
         const float value = sample(p);
@@ -101,7 +102,7 @@ glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, glm::vec3 vie
         const glm::vec4 sample_rgba = length_mm < context.step_mm ? context.table->lookup_for_length(value, length_mm)
                                                                   : context.table->lookup(value);
         in_front += (1.0f - in_front.a) * lit(sample_rgba, p);   // "under" (docs/04, eq. 2)
-        return in_front.a < context.opaque_alpha;        // early ray termination (eq. 5)
+        return in_front.a < context.opaque_alpha;        // early ray termination (docs/04, eq. 5)
     });
     return in_front;
 }
@@ -132,10 +133,10 @@ int main(int argc, char** argv) {
     app.add_option("--tf", settings.tf,
                    "transfer function: a preset (ct-bone, grey) or a .tf file (default: ct-bone on "
                    "int16 data such as the CT; data/tf/phantom.tf otherwise)");
-    app.add_flag("--no-opacity-correction{false}", settings.opacity_correction,
+    app.add_flag_function("--no-opacity-correction", [&](std::int64_t) { settings.opacity_correction = false; },
                  "use the transfer function's opacity for every step, whatever its length (wrong: "
                  "the picture then changes with --step; for comparison)");
-    app.add_flag("--no-skip{false}", settings.skip_invisible,
+    app.add_flag_function("--no-skip", [&](std::int64_t) { settings.skip_invisible = false; },
                  "interpolate every sample, also in cells the transfer function cannot see (the "
                  "same image, slower; for comparison)");
     app.add_option("--ert", settings.ert_epsilon,
@@ -163,10 +164,10 @@ int main(int argc, char** argv) {
         const TransferFunction tf = load_transfer_function(resolve_tf(settings.tf, volume));
         const double smallest_spacing = std::min({volume.spacing_mm.x, volume.spacing_mm.y, volume.spacing_mm.z});
         const float step_mm = float(resolve_step_mm(common, smallest_spacing));
-        // Tabulated over the volume's values for this step: opacity corrected (eq. 3), colour
+        // Tabulated over the volume's values for this step: opacity corrected (docs/03, eq. 3), colour
         // premultiplied.  Samples never leave [value_min, value_max]: interpolation only averages.
         const TransferTable table(tf, step_mm, volume.value_min, volume.value_max, 4096, settings.opacity_correction);
-        // The largest voxel of each cell, made once, for skipping invisible cells (eq. 6).
+        // The largest voxel of each cell, made once, for skipping invisible cells (docs/04, eq. 6).
         const std::vector<float> cell_max = settings.skip_invisible ? largest_voxel_per_cell(volume) : std::vector<float>();
         // Pre-integration: every (front, back) pair over the same values, for this step (eq. 5-6).
         const bool mip = settings.ray == "max";

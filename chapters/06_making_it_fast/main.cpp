@@ -11,6 +11,7 @@
 //  * threads on tiles of 8 x 8 pixels instead of rows, for the cache.
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -135,7 +136,7 @@ int main(int argc, char** argv) {
     app.add_option("--tf", settings.tf,
                    "transfer function: a preset (ct-bone, grey) or a .tf file (default: ct-bone on "
                    "int16 data such as the CT; data/tf/phantom.tf otherwise)");
-    app.add_flag("--no-opacity-correction{false}", settings.opacity_correction,
+    app.add_flag_function("--no-opacity-correction", [&](std::int64_t) { settings.opacity_correction = false; },
                  "use the transfer function's opacity for every step, whatever its length (wrong: "
                  "the picture then changes with --step; for comparison)");
     app.add_option("--ert", settings.ert_epsilon,
@@ -162,10 +163,9 @@ int main(int argc, char** argv) {
         const TransferFunction tf = load_transfer_function(resolve_tf(settings.tf, volume));
         const double smallest_spacing = std::min({volume.spacing_mm.x, volume.spacing_mm.y, volume.spacing_mm.z});
         const float step_mm = float(resolve_step_mm(common, smallest_spacing));
-        // Tabulated over the volume's values for this step: opacity corrected (eq. 3), colour
+        // Tabulated over the volume's values for this step: opacity corrected (docs/03, eq. 3), colour
         // premultiplied.  Samples never leave [value_min, value_max]: interpolation only averages.
         const TransferTable table(tf, step_mm, volume.value_min, volume.value_max, 4096, settings.opacity_correction);
-        // The largest voxel of each cell, made once, for skipping invisible cells (eq. 6).
         // The macro cells; which of them this table shows (docs/06, eq. 1), or, for MIP, which can
         // rise above black; and each cell's distance to the nearest of those, for leaping (eq. 3).
         const bool mip = settings.ray == "max";

@@ -7,6 +7,7 @@
 //  * shading never produces NaN or values outside [0, 1];
 //  * a bad option writes no image.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -89,6 +90,7 @@ TEST(Chapter05, PreIntegrationHoldsABoxTransferFunctionAtABigStep) {
     // At a 50 mm step the samples (25, 75, 125 mm from the entry) straddle the slab.
     const double pre = alpha_error({"--step", "50", "--preintegrate"});
     const double post = alpha_error({"--step", "50"});
+    std::printf("[ch05] box slab at a 50 mm step: alpha error %.4f pre-integrated, %.4f post-classified\n", pre, post);
     EXPECT_LT(pre, 0.02) << "pre-integration: the slab is integrated between samples";
     EXPECT_GT(post, 0.5) << "post-classification at a 50 mm step misses the 20 mm slab";
     EXPECT_LT(alpha_error({"--step", "0.5"}), 0.03) << "a fine step converges without it";

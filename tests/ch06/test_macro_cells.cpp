@@ -1,6 +1,7 @@
-// The macro-cell grid (common/macro_cells.h): min/max over each cell's footprint, the walk keeps
-// every sample of chapter 04's grid inside the footprint of the cell it is attributed to and
-// always moves on, and a cell marked invisible really looks up zero everywhere.
+// The macro-cell grid (common/macro_cells.h): min/max over each cell's footprint, the walk's
+// intervals join and every sample of chapter 04's grid lies in the footprint of the cell its t
+// falls in, skipping and leaping keep every pixel bit for bit, the empty distance is exact, and a
+// cell marked invisible really looks up zero everywhere in its footprint.
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -48,12 +49,12 @@ std::vector<Ray> random_rays(const Volume& v, int count, std::uint32_t seed) {
 TEST(MacroCells, MinMaxCoverTheFootprintWithItsBorder) {
     const Volume v = random_volume({29, 17, 9}, {1.0, 1.0, 1.0}, 1u);
     const MacroCells cells(v, 8);
-    EXPECT_EQ(cells.dims, glm::ivec3(4, 3, 2));   // (dims - 1) / 8 + 1; cell (3, 2, 1) holds one layer
+    EXPECT_EQ(cells.dims, glm::ivec3(4, 3, 2));   // (dims - 1) / 8 + 1
     for (int cz = 0; cz < cells.dims.z; ++cz)
         for (int cy = 0; cy < cells.dims.y; ++cy)
             for (int cx = 0; cx < cells.dims.x; ++cx) {
                 const glm::ivec3 c(cx, cy, cz);
-                const glm::ivec3 lo = glm::min(c * 8, v.dims - 2), hi = glm::min(c * 8 + 8, v.dims - 1);
+                const glm::ivec3 lo = glm::max(c * 8 - 1, glm::ivec3(0)), hi = glm::min(c * 8 + 9, v.dims - 1);
                 float v_lo = INFINITY, v_hi = -INFINITY;
                 for (int k = lo.z; k <= hi.z; ++k)
                     for (int j = lo.y; j <= hi.y; ++j)
@@ -64,6 +65,44 @@ TEST(MacroCells, MinMaxCoverTheFootprintWithItsBorder) {
                 EXPECT_EQ(cells.value_min[cells.index(c)], v_lo);
                 EXPECT_EQ(cells.value_max[cells.index(c)], v_hi);
             }
+}
+
+TEST(MacroCells, WalkJoinsAndEverySampleIsInsideItsCellsFootprint) {
+    // The DDA's intervals join from 0 to the ray's length, and every sample of march() whose t
+    // falls in a cell's interval reads only voxels of that cell's footprint (B c - 1 .. B (c+1) + 1).
+    const Volume v = random_volume({61, 45, 23}, {0.9, 0.9, 1.6}, 2u);
+    const MacroCells cells(v, 8);
+    int samples_checked = 0;
+    for (float step : {0.45f, 0.7f, 3.1f})
+        for (const Ray& world : random_rays(v, 200, 3u)) {
+            const VoxelRay ray = voxel_ray(v, world);
+            if (!ray.hit) continue;
+            struct Interval { glm::ivec3 cell; float t0, t1; };
+            std::vector<Interval> intervals;
+            CellWalk(cells, ray).walk(0.0f, [&](glm::ivec3 c, std::size_t, float t0, float t1) {
+                intervals.push_back({c, t0, t1});
+                return true;
+            });
+            ASSERT_FALSE(intervals.empty());
+            EXPECT_EQ(intervals.front().t0, 0.0f);
+            EXPECT_EQ(intervals.back().t1, ray.length_mm);
+            for (std::size_t i = 1; i < intervals.size(); ++i) {
+                EXPECT_EQ(intervals[i].t0, intervals[i - 1].t1) << "no gap, no overlap";
+            }
+            const MarchSamples samples(ray, step);
+            std::size_t at = 0;
+            for (int k = 0; k < samples.count; ++k) {
+                const float t = k < samples.steps.full_steps ? (float(k) + 0.5f) * step : samples.t_residual;
+                while (at + 1 < intervals.size() && intervals[at].t1 <= t) ++at;
+                const glm::vec3 q = glm::clamp(samples.position(k), glm::vec3(0.0f), glm::vec3(v.dims - 1));
+                for (int axis = 0; axis < 3; ++axis) {
+                    EXPECT_GE(std::floor(q[axis]), float(intervals[at].cell[axis] * 8 - 1));
+                    EXPECT_LE(std::floor(q[axis]) + 1.0f, float(intervals[at].cell[axis] * 8 + 9));
+                }
+                ++samples_checked;
+            }
+        }
+    EXPECT_GT(samples_checked, 10000);
 }
 
 namespace {
@@ -150,30 +189,31 @@ TEST(MacroCells, SkippingKeepsEveryPixelBitForBit) {
     EXPECT_LE(leaping_samples, skipping_samples + 1000);
 }
 
-TEST(MacroCells, TrimmingTakesTheSamplesNextToFaces) {
-    // Skip every cell: only the samples that rounding puts on the far side of a face of the cell
-    // they are attributed to are taken, and those are few; every sample taken or skipped once.
+TEST(MacroCells, SamplesAreTakenInOrderOnce) {
+    // Whatever is skipped, take() sees increasing, disjoint runs of sample numbers.
     const Volume v = random_volume({61, 45, 23}, {0.9, 0.9, 1.6}, 2u);
-    const MacroCells cells(v, 8);
-    long long total = 0, taken = 0;
+    const MacroCells cells(v, 4);
+    std::vector<std::uint8_t> every_other(cells.count());
+    for (std::size_t c = 0; c < cells.count(); ++c) every_other[c] = c % 2;
+    const std::vector<std::uint8_t> distance = empty_distance(cells, every_other);
+    int runs = 0;
     for (const Ray& world : random_rays(v, 300, 5u)) {
         const VoxelRay ray = voxel_ray(v, world);
         if (!ray.hit) continue;
-        const MarchSamples ray_samples(ray, 0.7f);
+        const MarchSamples samples(ray, 0.7f);
         int next = 0;
-        march_skipping(cells, ray_samples, [](std::size_t) { return true; },
+        march_skipping(cells, samples, [&](std::size_t c) { return !every_other[c]; },
                        [&](int k0, int k1) {
                            EXPECT_GE(k0, next) << "in order, never twice";
                            EXPECT_LT(k0, k1);
+                           EXPECT_LE(k1, samples.count);
                            next = k1;
-                           taken += k1 - k0;
+                           ++runs;
                            return true;
-                       });
-        const int count = ray_samples.count;
-        total += count;
+                       },
+                       &distance);
     }
-    EXPECT_GT(total, 10000);
-    EXPECT_LT(taken, total / 20);
+    EXPECT_GT(runs, 1000);
 }
 
 TEST(MacroCells, EmptyDistanceIsTheChessboardDistance) {
@@ -204,7 +244,7 @@ TEST(MacroCells, InvisibleCellsLookUpZeroEverywhere) {
     const std::vector<std::uint8_t> visible = visible_cells(cells, table);
     const VoxelGrid<std::int16_t> grid(v, v.voxels<std::int16_t>());
     std::mt19937 rng(5u);
-    std::uniform_real_distribution<float> u(0.0f, 7.999f);   // inside the cell
+    std::uniform_real_distribution<float> u(-1.0f, 9.0f);   // the footprint, margin included
     int invisible = 0, visible_count = 0;
     for (int cz = 0; cz < cells.dims.z; ++cz)
         for (int cy = 0; cy < cells.dims.y; ++cy)

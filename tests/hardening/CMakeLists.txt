@@ -23,8 +23,10 @@ endfunction()
 # ---- chapter 01 end to end: bad input, resource limits, atomic output ----------------------------
 if(TARGET ch01_rays_and_boxes)
   set(ch01 $<TARGET_FILE:ch01_rays_and_boxes>)
+  # One test per case that bad_input.sh lists; an edit of the script reconfigures.
   execute_process(COMMAND sh ${hardening_scripts}/bad_input.sh - - list
                   OUTPUT_VARIABLE bad_input_cases OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${hardening_scripts}/bad_input.sh)
   string(REGEX REPLACE "[ \n]+" ";" bad_input_cases "${bad_input_cases}")
   foreach(case IN LISTS bad_input_cases)
     vr_add_hardening_test(bad_input.${case} bad_input.sh

@@ -18,28 +18,35 @@ namespace {
 
 bool in_unit_range(float v) { return std::isfinite(v) && v >= 0.0f && v <= 1.0f; }
 
-// Writes `bytes` to a file in this process's own temp folder and returns its path.
+// A folder of this process's own in the temp folder; each test file is removed after use, and
+// the folder with it.
+fs::path temp_dir() {
+    return fs::temp_directory_path() / ("vr_test_parser_regressions_" + std::to_string(getpid()));
+}
+
 std::string write_temp(const std::string& name, const std::string& bytes) {
-    static const fs::path dir = [] {
-        const fs::path d = fs::temp_directory_path() / ("vr_test_parser_regressions_" + std::to_string(getpid()));
-        fs::create_directories(d);
-        return d;
-    }();
-    const fs::path path = dir / name;
+    fs::create_directories(temp_dir());
+    const fs::path path = temp_dir() / name;
     std::ofstream(path, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
     return path.string();
 }
 
-// The message of the VolumeFileError reading `path` throws ("" if it reads).
-std::string read_error(const std::string& path) {
+// Reads the file `name` holding `bytes`: success if it is refused with a message containing
+// `expected` ("" : success if it reads).
+::testing::AssertionResult refused_with(const std::string& name, const std::string& bytes,
+                                        const std::string& expected) {
+    const std::string path = write_temp(name, bytes);
+    std::string message;
     try {
         read_volume_file(path, VolumeLimits{});
     } catch (const VolumeFileError& e) {
-        fs::remove(path);
-        return e.what();
+        message = e.what();
     }
     fs::remove(path);
-    return "";
+    fs::remove(temp_dir());   // empty again
+    if (expected.empty() ? message.empty() : message.find(expected) != std::string::npos)
+        return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << name << ": got '" << message << "', expected '" << expected << "'";
 }
 
 std::string nrrd(const std::string& sizes, const std::string& spacings, std::size_t voxels) {
@@ -86,7 +93,8 @@ TEST(ParserRegressions, TransferTableOverARangeWiderThanFloatMaxIsFinite) {
 // A NaN value (never in a volume: common/volume.h replaces NaN voxels) must still not read
 // outside the points: it gets the first point's value.
 TEST(ParserRegressions, TransferFunctionAtNaNStaysInsideThePoints) {
-    const TransferFunction tf = parse_transfer_function("opacity 0 0.25\nopacity 10 1\ncolour 0 1 0 0\ncolour 10 0 0 1\n", "nan.tf");
+    const TransferFunction tf = parse_transfer_function(
+        "opacity 0 0.25\nopacity 10 1\ncolour 0 1 0 0\ncolour 10 0 0 1\n", "nan.tf");
     const float nan = std::numeric_limits<float>::quiet_NaN();
     EXPECT_EQ(tf.opacity_at(nan), 0.25f);
     EXPECT_EQ(tf.colour_at(nan), glm::vec3(1.0f, 0.0f, 0.0f));
@@ -97,7 +105,8 @@ TEST(ParserRegressions, TransferFunctionAtNaNStaysInsideThePoints) {
 // scale was 63 / 0 = inf and lookup(lo) computed int(0 * inf) = int(NaN) (UBSan:
 // float-cast-overflow).  Now the range is widened by at least one float step.
 TEST(ParserRegressions, TransferTableOverAnEmptyRangeOfHugeValuesIsFinite) {
-    const TransferFunction tf = parse_transfer_function("opacity 3e38 1\ncolour 3e38 1 1 1\n", "flat.tf");
+    const TransferFunction tf =
+        parse_transfer_function("opacity 3e38 1\ncolour 3e38 1 1 1\n", "flat.tf");
     for (const float value : {3e38f, 3e7f, std::numeric_limits<float>::max(), 0.0f}) {
         EXPECT_EQ(value + 1.0f > value, value < 1e7f) << "the naive widening fails above 2^24";
         const TransferTable table(tf, 0.5f, value, value, 64);
@@ -112,25 +121,21 @@ TEST(ParserRegressions, TransferTableOverAnEmptyRangeOfHugeValuesIsFinite) {
 // (in float, for 1e-300), and the orbit camera framing a point has no direction.  The reader now
 // refuses such files with a one-line error.
 TEST(ParserRegressions, VolumeWithOneVoxelAlongAnAxisIsRefused) {
-    EXPECT_NE(read_error(write_temp("one.nrrd", nrrd("1 1 1", "1 1 1", 1))).find("one.nrrd: sizes: 1 voxel along axis 1; at least 2"),
-              std::string::npos);
-    EXPECT_NE(read_error(write_temp("flat.nrrd", nrrd("2 2 1", "1 1 1", 4))).find("1 voxel along axis 3"), std::string::npos);
-    EXPECT_NE(read_error(write_temp("v_4x1x4_uint8.raw", std::string(16, '\x07'))).find("1 voxel along axis 2"),
-              std::string::npos);
-    EXPECT_EQ(read_error(write_temp("two.nrrd", nrrd("2 2 2", "1 1 1", 8))), "");   // the smallest box reads
+    EXPECT_TRUE(refused_with("one.nrrd", nrrd("1 1 1", "1 1 1", 1),
+                             "one.nrrd: sizes: 1 voxel along axis 1; at least 2 are needed"));
+    EXPECT_TRUE(refused_with("flat.nrrd", nrrd("2 2 1", "1 1 1", 4), "1 voxel along axis 3"));
+    EXPECT_TRUE(refused_with("v_4x1x4_uint8.raw", std::string(16, '\x07'), "1 voxel along axis 2"));
+    EXPECT_TRUE(refused_with("two.nrrd", nrrd("2 2 2", "1 1 1", 8), ""));   // the smallest box reads
 }
 
 TEST(ParserRegressions, SpacingsTheFloatGeometryCannotHoldAreRefused) {
-    EXPECT_EQ(float(1e-300), 0.0f);          // why: the box's corner in float is 0
-    EXPECT_TRUE(std::isinf(float(1e300)));   // or infinite
-    EXPECT_NE(read_error(write_temp("tiny.nrrd", nrrd("2 2 2", "1 1e-300 1", 8)))
-                  .find("tiny.nrrd: spacing 1e-300 mm along axis 2 is outside [1e-06, 1e+06] mm"),
-              std::string::npos);
-    EXPECT_NE(read_error(write_temp("huge.nrrd", nrrd("2 2 2", "1e300 1 1", 8))).find("along axis 1 is outside"),
-              std::string::npos);
+    EXPECT_EQ(float(1e-300), 0.0f);   // why: in float the box's corner is 0 (or, above FLT_MAX, inf)
+    EXPECT_TRUE(refused_with("tiny.nrrd", nrrd("2 2 2", "1 1e-300 1", 8),
+                             "tiny.nrrd: spacing 1e-300 mm along axis 2 is outside [1e-06, 1e+06] mm"));
+    EXPECT_TRUE(refused_with("huge.nrrd", nrrd("2 2 2", "1e300 1 1", 8), "along axis 1 is outside"));
     const std::string directions = "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 2 2\n"
                                    "space directions: (1,0,0) (0,1,0) (0,0,1e-9)\nencoding: raw\n\n" +
                                    std::string(8, '\x07');
-    EXPECT_NE(read_error(write_temp("dirs.nrrd", directions)).find("along axis 3 is outside"), std::string::npos);
-    EXPECT_EQ(read_error(write_temp("ends.nrrd", nrrd("2 2 2", "1e-6 1e6 0.5", 8))), "");   // the limits read
+    EXPECT_TRUE(refused_with("dirs.nrrd", directions, "along axis 3 is outside"));
+    EXPECT_TRUE(refused_with("ends.nrrd", nrrd("2 2 2", "1e-6 1e6 0.5", 8), ""));   // the limits read
 }
