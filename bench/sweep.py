@@ -204,13 +204,17 @@ def ert_sweep(sweep):
         if scene["ray"] == "max":
             continue
         reference = reference_for(sweep, scene)
+        unterminated = None
         for eps in [0.0, 1e-4, 1e-3, 1.0 / 512, 1e-2, 0.02, 0.05, 0.1, 0.2]:
             out = os.path.join(sweep.args.work, "%s_ert_%g.exr" % (scene["name"], eps))
             stats = sweep.render("04_front_to_back", scene["options"] + ["--ert", repr(eps)], out, frames)
             error = sweep.compare(out, reference)
+            unterminated = unterminated or out           # eps = 0 comes first
+            termination = sweep.compare(out, unterminated)   # the termination's own error (bound eps c_max)
             sweep.record(part="ert", scene=scene["name"], method="ERT", ert=eps, step_voxels=0.5,
                          median_ms=stats.get("median_ms"), samples=stats.get("samples"), rmse=error["rmse"],
-                         max=error["max"], psnr=error["psnr"])
+                         max=error["max"], psnr=error["psnr"], ert_rmse=termination["rmse"],
+                         ert_max=termination["max"])
     sweep.write_csv()
 
 

@@ -131,8 +131,11 @@ def plot_ert(rows, out):
     for ax, (scene, rs) in zip(axes[0], data.items()):
         rs = sorted(rs, key=lambda r: number(r, "ert"))
         eps = [max(number(r, "ert"), 3e-5) for r in rs]   # 0 drawn at the left edge
-        ax.plot(eps, [max(number(r, "max"), 1e-7) for r in rs], "o-", label="max abs error")
-        ax.plot(eps, [max(number(r, "rmse"), 1e-7) for r in rs], "s-", label="RMSE")
+        ax.plot(eps, [max(number(r, "max"), 1e-7) for r in rs], "o-", label="max error against the reference")
+        ax.plot(eps, [max(number(r, "rmse"), 1e-7) for r in rs], "s-", label="RMSE against the reference")
+        if all(number(r, "ert_max") is not None for r in rs):
+            ax.plot(eps[1:], [max(number(r, "ert_max"), 1e-7) for r in rs[1:]], "^-",
+                    label="max change from ε = 0 (termination alone)")
         ax.plot(eps[1:], eps[1:], "k--", lw=1, label="bound ε·c_max (c_max = 1)")
         ax.set_xscale("log")
         ax.set_yscale("log")
