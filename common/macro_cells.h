@@ -88,9 +88,11 @@ inline std::vector<std::uint8_t> visible_cells(const MacroCells& cells, const Tr
     };
     std::vector<std::uint8_t> visible(cells.count());
     for (std::size_t c = 0; c < cells.count(); ++c) {
+        // [exercise:visible_cells] is any entry the cell's samples can read non-zero? (docs/06, eq. 1)
         const int first = std::max(entry(cells.value_min[c]) - 1, 0);
         const int last = std::min(entry(cells.value_max[c]) + 2, n - 1);
         visible[c] = nonzero_before[std::size_t(last) + 1] - nonzero_before[std::size_t(first)] > 0;
+        // [/exercise:visible_cells] stub: visible[c] = 1;
     }
     return visible;
 }
@@ -161,6 +163,7 @@ inline std::vector<std::uint8_t> empty_distance(const MacroCells& cells, const s
     std::vector<std::uint8_t> distance(cells.count());
     for (std::size_t i = 0; i < distance.size(); ++i) distance[i] = sampled[i] ? 0 : 255;
     auto relax = [&](int x, int y, int z, int direction) {   // from the neighbours already passed
+        // [exercise:chessboard_distance] the smallest of the cell's and its passed neighbours' + 1
         int best = distance[cells.index({x, y, z})];
         for (int dz = -1; dz <= 1; ++dz)
             for (int dy = -1; dy <= 1; ++dy)
@@ -172,6 +175,7 @@ inline std::vector<std::uint8_t> empty_distance(const MacroCells& cells, const s
                     best = std::min(best, distance[cells.index(q)] + 1);
                 }
         distance[cells.index({x, y, z})] = std::uint8_t(best);
+        // [/exercise:chessboard_distance] stub: (void)x; (void)y; (void)z; (void)direction;
     };
     for (int z = 0; z < n.z; ++z)
         for (int y = 0; y < n.y; ++y)

@@ -261,3 +261,28 @@ TEST(MacroCells, InvisibleCellsLookUpZeroEverywhere) {
     EXPECT_GT(invisible, 10) << "the test volume should have empty cells";
     EXPECT_GT(visible_count, 0) << "and some visible ones (the blobs)";
 }
+
+// The other half of eq. 1: skipping must also happen.  A cell whose footprint holds air only
+// (values up to -801 HU here, far below ct-bone's first visible value) is invisible; the blobs'
+// cells are visible.  (An "every cell is visible" answer keeps the image right and skips nothing.)
+TEST(MacroCells, CellsOfAirAreInvisible) {
+    const Volume v = random_volume({40, 40, 20}, {1.0, 1.0, 1.0}, 4u);
+    const MacroCells cells(v, 4);
+    const TransferFunction tf = load_transfer_function("ct-bone");
+    const TransferTable table(tf, 0.5f, v.value_min, v.value_max);
+    ASSERT_GT(table.invisible_below, -700.0f) << "ct-bone should show nothing of air";
+    const std::vector<std::uint8_t> visible = visible_cells(cells, table);
+    int air = 0, blobs = 0;
+    for (std::size_t c = 0; c < cells.count(); ++c) {
+        if (cells.value_max[c] <= -801.0f) {
+            ++air;
+            EXPECT_FALSE(visible[c]) << "cell " << c << ": values " << cells.value_min[c] << " ... "
+                                     << cells.value_max[c] << " HU, all transparent, but marked visible";
+        } else if (cells.value_max[c] >= 1200.0f) {
+            ++blobs;
+            EXPECT_TRUE(visible[c]) << "cell " << c << " holds a blob (1200 HU) but is marked invisible";
+        }
+    }
+    EXPECT_GT(air, 100);
+    EXPECT_GT(blobs, 0);
+}
