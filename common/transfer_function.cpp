@@ -54,8 +54,10 @@ float TransferFunction::opacity_at(float value) const {
 }
 
 float corrected_opacity(float opacity_per_unit, float step_mm, float unit_distance_mm) {
+    // [exercise:opacity_correction] the opacity of a step of step_mm (docs/03, eq. 3)
     if (opacity_per_unit >= 1.0f) return 1.0f;
     return 1.0f - std::pow(1.0f - opacity_per_unit, step_mm / unit_distance_mm);
+    // [/exercise:opacity_correction] stub: return opacity_per_unit;
 }
 
 std::vector<std::string> transfer_function_preset_names() { return {"ct-bone", "grey"}; }

@@ -89,6 +89,7 @@ float cast_ray(const RayContext& context, const VoxelRay& ray, const Ray& world_
         return min_value;
     }
     case RayFunction::average: {                   // (1/L) * integral of f dt, midpoint rule (eq. 5)
+        // [exercise:average] the average over the ray: each sample weighted by its step's length (eq. 5)
         float integral = 0.0f;
         march(ray, context.step_mm, [&](glm::vec3 p, float length_mm) {
             integral += sample(p) * length_mm;
@@ -97,6 +98,7 @@ float cast_ray(const RayContext& context, const VoxelRay& ray, const Ray& world_
         });
         found = samples > 0;
         return found ? integral / ray.length_mm : 0.0f;
+        // [/exercise:average] stub: return 0.0f;
     }
     // [/quote:mip_and_average]
     case RayFunction::first_hit: break;

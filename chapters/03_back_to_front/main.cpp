@@ -63,6 +63,7 @@ glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, Sample&& samp
                                                   steps.residual_mm);
         ++samples;
     }
+    // [exercise:over] the full steps k = n-1 .. 0 at their midpoints, each "over" what lies behind (eq. 4, 5)
     for (int k = steps.full_steps - 1; k >= 0; --k) {
         const float value = sample(ray.entry_voxel + (float(k) + 0.5f) * step_voxel);
         ++samples;
@@ -70,6 +71,7 @@ glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, Sample&& samp
         const glm::vec4 sample_rgba = context.table->lookup(value);
         behind = sample_rgba + (1.0f - sample_rgba.a) * behind;   // "over" (eq. 4, 5)
     }
+    // [/exercise:over]
     return behind;
 }
 // [/quote:back_to_front]

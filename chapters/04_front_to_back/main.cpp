@@ -68,10 +68,14 @@ glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, CellIndex&& c
         if (context.cell_max && context.cell_max[cell_index(p)] < context.table->invisible_below) return true;
         const float value = sample(p);
         if (value < context.table->invisible_below) return true;   // transparent: nothing to add (docs/03)
+        // [exercise:under] the sample's colour and opacity (the residual step's for its own length), "under" (eq. 2)
         const glm::vec4 sample_rgba = length_mm < context.step_mm ? context.table->lookup_for_length(value, length_mm)
                                                                   : context.table->lookup(value);
         in_front += (1.0f - in_front.a) * sample_rgba;   // "under" (eq. 2)
+        // [/exercise:under]
+        // [exercise:early_termination] go on while the ray is not yet nearly opaque (eq. 5)
         return in_front.a < context.opaque_alpha;        // early ray termination (eq. 5)
+        // [/exercise:early_termination] stub: return true;
     });
     return in_front;
 }
