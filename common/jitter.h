@@ -28,8 +28,10 @@ constexpr std::uint32_t pcg_hash(std::uint32_t v) {
 // The jitter offset of pixel (x, y), in [0, 1): the top 24 bits of a nested hash, scaled by
 // 2^-24 so the float is exact and never reaches 1.
 inline float pixel_jitter(int x, int y, std::uint32_t seed = 0u) {
+    // [exercise:jitter_offset] hash x, y and the seed with pcg_hash; the top 24 bits, scaled into [0, 1)
     const std::uint32_t h = pcg_hash(std::uint32_t(x) + pcg_hash(std::uint32_t(y) + pcg_hash(seed)));
     return float(h >> 8u) * (1.0f / 16777216.0f);
+    // [/exercise:jitter_offset] stub: return 0.5f;
 }
 // [/quote:pixel_jitter]
 

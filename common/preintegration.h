@@ -59,6 +59,7 @@ struct PreIntegrationTable {
         rgba.assign(std::size_t(N) * std::size_t(N), glm::vec4(0.0f));
         for (int back = 0; back < N; ++back)
             for (int front = 0; front < N; ++front) {
+                // [exercise:segment_integral] the entry (front, back): eq. 5 and 6, the segment cut into sub-steps
                 // Sub-steps: one per bin crossed (eq. 5 and 6 by the midpoint rule in w).
                 const int sub_steps = std::max(1, std::abs(back - front));
                 const double sub_mm = double(step_mm) / sub_steps;
@@ -75,6 +76,7 @@ struct PreIntegrationTable {
                 }
                 rgba[std::size_t(front) + std::size_t(N) * std::size_t(back)] =
                     glm::vec4(glm::vec3(c), float(1.0 - transmittance));
+                // [/exercise:segment_integral]
             }
         // [/quote:preintegration_entry]
         index_scale_ = float(N - 1) / (value_hi - value_lo);

@@ -36,6 +36,7 @@ template <class T>
 inline glm::vec3 gradient_per_mm(const VoxelGrid<T>& grid, glm::vec3 p, Interpolation interpolation,
                                  glm::vec3 spacing_mm) {
     glm::vec3 g(0.0f);
+    // [exercise:central_difference] g[axis] for each axis: eq. 2, one-sided at the border
     for (int axis = 0; axis < 3; ++axis) {
         glm::vec3 lo = p, hi = p;
         hi[axis] = std::fmin(p[axis] + 1.0f, grid.max_position[axis]);
@@ -45,6 +46,7 @@ inline glm::vec3 gradient_per_mm(const VoxelGrid<T>& grid, glm::vec3 p, Interpol
             g[axis] = (grid.sample(hi, interpolation) - grid.sample(lo, interpolation)) /
                       (span_voxels * spacing_mm[axis]);
     }
+    // [/exercise:central_difference]
     return g;
 }
 
