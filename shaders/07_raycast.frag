@@ -47,9 +47,11 @@ float sample_volume(vec3 p_voxel) {
     return texelFetch(volume_texture, voxel, 0).r;
 #else
     // VoxelGrid::linear: trilinear between the eight voxel centres around p, by the texture unit.
+    // [exercise:texel_centre] the texture coordinate of voxel position p_voxel (docs/07, eq. 1)
     // Texel i's centre is at (i + 0.5) / dims (docs/07, "Texel centres"); CLAMP_TO_EDGE clamps
     // p to the box as the C++ does.
     return textureLod(volume_texture, (p_voxel + 0.5) * texel_size, 0.0).r;
+    // [/exercise:texel_centre] stub: return textureLod(volume_texture, p_voxel * texel_size, 0.0).r;
 #endif
 }
 
@@ -173,10 +175,12 @@ void main() {
         if (texelFetch(cell_texture, cell, 0).r != 0.0) {          // else: invisible, skip it
             for (; k < k_end; ++k) {
                 ++samples;
+                // [exercise:front_to_back] sample k at its midpoint, classify it, "under", stop once nearly opaque
                 float value = sample_volume(entry_voxel + (float(k) + 0.5) * step_voxel) * value_scale + value_offset;
                 vec4 sample_rgba = lookup(value);                  // (alpha_s c, alpha_s)
                 colour += (1.0 - colour.a) * sample_rgba;          // "under" (docs/04, eq. 2)
                 if (colour.a >= 1.0 - ert_epsilon) { terminated = true; break; }   // early ray termination
+                // [/exercise:front_to_back]
             }
         }
         k = terminated ? k : k_end;
