@@ -543,9 +543,18 @@ TEST_F(Ch07, TheWindowRendersWhatHeadlessRenders) {
                                            "--elevation", "-23"};
     const Image headless = render_exr(kCh07, args, "headless");
     const std::string path = test_output_path("window.exr");
-    std::vector<std::string> window_args = std::vector<std::string>{"-a", "-s", "-screen 0 1024x768x24", kCh07} + args;
+    // Under the debug-asan preset, Mesa's GLX driver leaks 112 bytes in 2 allocations that
+    // LeakSanitizer cannot attribute: the driver is unloaded at exit, so the stacks have no
+    // symbols and no suppression can name them (docs/hardening.md, "Sanitizers").  This one
+    // process runs without leak detection; ASan's other checks stay on, and the same rendering
+    // code is leak-checked headless by every other test.  (Without ASan the variable is unused.)
+    const char* asan_options = std::getenv("ASAN_OPTIONS");
+    const std::string window_asan_options = "ASAN_OPTIONS=" + std::string(asan_options ? asan_options : "") +
+                                            (asan_options && *asan_options ? ":" : "") + "detect_leaks=0";
+    std::vector<std::string> window_args = std::vector<std::string>{window_asan_options, "xvfb-run", "-a", "-s",
+                                                                    "-screen 0 1024x768x24", kCh07} + args;
     window_args = window_args + std::vector<std::string>{"--window", "--window-frames", "3", "--out", path};
-    const ProgramResult result = run_program("xvfb-run", window_args);
+    const ProgramResult result = run_program("env", window_args);
     ASSERT_EQ(result.exit_code, 0) << "xvfb-run " << kCh07 << " --window failed (is xvfb installed?):\n" << result.output;
     const Image window = read_image(path);
     const Difference d = difference(window, headless);
