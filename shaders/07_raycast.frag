@@ -63,7 +63,7 @@ vec4 lookup(float value) {
 }
 // [/quote:gpu_sample]
 
-// ---- the DDA's step into the next macro cell (traverse_cells, common/macro_cells.h) ----------
+// ---- the DDA's step into the next macro cell (CellWalk::walk, common/macro_cells.h) ----------
 // The axes whose face the ray crosses first move on (two or three at an edge or a corner).
 // Rounding may carry the DDA out of the grid just before the ray ends: it then stays in the last
 // cell, and that axis is not crossed again.
@@ -122,7 +122,7 @@ void main() {
     vec3 residual_voxel = entry_voxel + (float(full_steps) * step_mm + 0.5 * residual_mm) * direction_voxel;
     // [/quote:gpu_ray]
 
-    // ---- the macro cells along the ray: a 3D DDA (traverse_cells, common/macro_cells.h) --------
+    // ---- the macro cells along the ray: a 3D DDA (CellWalk::walk, common/macro_cells.h) --------
     // Cell c spans [c B, (c + 1) B) voxels on each axis.  t_next: where the ray crosses the next
     // cell face on each axis (mm from the entry point); t_delta: the t across one cell.  A zero
     // direction component becomes a tiny positive one: that axis's faces are never crossed.

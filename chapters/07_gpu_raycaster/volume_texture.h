@@ -30,7 +30,7 @@ enum class TextureFormat {
 struct VolumeTexture {
     GLuint texture = 0;
     glm::ivec3 dims{0};           // texels along x, y, z (the volume's voxels unless downsampled)
-    MacroCells cells;             // per 8^3-voxel cell its value range (common/macro_cells.h)
+    MacroCells cells;             // per 4^3-voxel cell its value range (common/macro_cells.h)
     glm::dvec3 spacing_mm{1.0};   // distance between texel centres, mm
     const char* format_name = ""; // "GL_R16", ...
     float value_scale = 1.0f;     // value = texture value * value_scale + value_offset
