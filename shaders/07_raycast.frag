@@ -5,6 +5,9 @@
 // Compiled in variants by #defines that the program inserts after the #version line:
 //   RAY_COMPOSITE or RAY_MAX              the ray function (--ray composite | max)
 //   INTERP_LINEAR or INTERP_NEAREST       reconstruction (--interp linear | nearest)
+//   JITTER                                chapter 05's per-pixel sample offset (--jitter on)
+//   SHADE                                 chapter 05's headlight Blinn-Phong (--shade, composite)
+//   PREINTEGRATE                          chapter 05's pre-integrated segments (--preintegrate, composite)
 // Spaces: the camera frame is in world mm; marching is in voxel coordinates (voxel (i,j,k)'s
 // centre at p = (i,j,k), the box [0, dims - 1]); t and lengths are in mm along the ray.
 
@@ -33,6 +36,18 @@ uniform float table_index_scale;     // (N - 1) / (value_hi - value_lo)
 uniform float table_entries;         // N
 uniform float window_lo;             // MIP grey window: the value shown black ...
 uniform float window_hi;             // ... and the value shown white
+// SHADE: ShadingSettings (common/shading.h), the same names and values as chapter 05's.
+uniform float ambient;               // share of colour lit by no light
+uniform float diffuse;               // Lambert share
+uniform float specular;              // white highlight strength
+uniform float shininess;             // Phong exponent
+uniform float gradient_floor_per_mm; // below this |gradient| (value units / mm): unshaded
+// PREINTEGRATE: PreIntegrationTable (common/preintegration.h) as an N x N RGBA32F texture,
+// texel (front, back) = rgba[front + N back], read by texelFetch only (no filtering).
+uniform sampler2D preintegration_texture;
+uniform int preintegration_entries;          // N
+uniform float preintegration_value_lo;       // PreIntegrationTable::value_lo
+uniform float preintegration_index_scale;    // (N - 1) / (value_hi - value_lo)
 
 layout(location = 0) out vec4 colour;         // premultiplied RGBA; black, transparent background
 layout(location = 1) out float sample_count;  // samples this ray took (--frames' "samples")
@@ -63,6 +78,89 @@ vec4 lookup(float value) {
 }
 // [/quote:gpu_sample]
 
+// The volume's value (e.g. HU) at voxel position p_voxel.
+float value_at(vec3 p_voxel) { return sample_volume(p_voxel) * value_scale + value_offset; }
+
+// ---- chapter 05's jitter (common/jitter.h, docs/05, eq. 1) ----------------------------------
+// [quote:gpu_jitter] pcg_hash and pixel_jitter in uint arithmetic: the CPU's offsets, bit for bit
+// PCG hash (Jarzynski and Olano 2020): GLSL's uint wraps modulo 2^32 as C++'s std::uint32_t does.
+uint pcg_hash(uint v) {
+    uint state = v * 747796405u + 2891336453u;
+    uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+// The offset of pixel (x, y), row y counted from the top: the top 24 bits, exact in a float.
+float pixel_jitter(int x, int y, uint seed) {
+    uint h = pcg_hash(uint(x) + pcg_hash(uint(y) + pcg_hash(seed)));
+    return float(h >> 8u) * (1.0 / 16777216.0);
+}
+// [/quote:gpu_jitter]
+
+// ---- chapter 05's shading (common/shading.h, docs/05, eq. 3-4) ------------------------------
+// [quote:gpu_shading] central differences on the texture, gated Blinn-Phong with a headlight
+// gradient_per_mm: central differences one voxel apart, one-sided at the border (docs/05, eq. 3).
+vec3 gradient_per_mm(vec3 p) {
+    vec3 g = vec3(0.0);
+    for (int axis = 0; axis < 3; ++axis) {
+        vec3 lo = p, hi = p;
+        hi[axis] = min(p[axis] + 1.0, float(dims[axis] - 1));
+        lo[axis] = max(p[axis] - 1.0, 0.0);
+        float span_voxels = hi[axis] - lo[axis];
+        if (span_voxels > 0.0) g[axis] = (value_at(hi) - value_at(lo)) / (span_voxels * spacing_mm[axis]);
+    }
+    return g;
+}
+
+// shade_headlight: colour rgb (not premultiplied) lit along view_direction (docs/05, eq. 4),
+// blended in between one and two gradient floors, unshaded below.
+vec3 shade_headlight(vec3 rgb, vec3 g, vec3 view_direction) {
+    float gradient_length = length(g);
+    float weight = gradient_floor_per_mm > 0.0
+                       ? clamp((gradient_length - gradient_floor_per_mm) / gradient_floor_per_mm, 0.0, 1.0)
+                       : (gradient_length > 0.0 ? 1.0 : 0.0);
+    if (!(weight > 0.0)) return rgb;                                   // also catches a NaN length
+    vec3 normal = g / gradient_length;
+    float n_dot_l = abs(dot(normal, view_direction));                  // headlight: l = h = -view
+    vec3 lit = min(rgb * (ambient + diffuse * n_dot_l) + vec3(specular * pow(n_dot_l, shininess)), vec3(1.0));
+    return rgb + weight * (lit - rgb);
+}
+
+// A classified sample (alpha c, alpha) at p_voxel, lit when --shade (else as it is).
+vec4 shade(vec4 sample_rgba, vec3 p_voxel, vec3 view_direction) {
+#ifdef SHADE
+    if (!(sample_rgba.a > 0.0)) return sample_rgba;
+    vec3 c = shade_headlight(sample_rgba.rgb / sample_rgba.a, gradient_per_mm(p_voxel), view_direction);
+    return vec4(c * sample_rgba.a, sample_rgba.a);
+#else
+    return sample_rgba;
+#endif
+}
+// [/quote:gpu_shading]
+
+// ---- chapter 05's pre-integrated table (PreIntegrationTable::lookup, docs/05, eq. 5-6) -------
+// [quote:gpu_preintegration_lookup] the segment (s_front, s_back): bilinear by hand on texelFetch, as the C++
+vec4 lookup_segment(float s_front, float s_back, float length_mm) {
+    int entries = preintegration_entries;
+    float last = float(entries - 1);
+    float uf = clamp((s_front - preintegration_value_lo) * preintegration_index_scale, 0.0, last);
+    float ub = clamp((s_back - preintegration_value_lo) * preintegration_index_scale, 0.0, last);
+    int f0 = min(int(uf), entries - 2), b0 = min(int(ub), entries - 2);
+    float wf = uf - float(f0), wb = ub - float(b0);
+    vec4 row0_0 = texelFetch(preintegration_texture, ivec2(f0, b0), 0);
+    vec4 row0_1 = texelFetch(preintegration_texture, ivec2(f0 + 1, b0), 0);
+    vec4 row1_0 = texelFetch(preintegration_texture, ivec2(f0, b0 + 1), 0);
+    vec4 row1_1 = texelFetch(preintegration_texture, ivec2(f0 + 1, b0 + 1), 0);
+    vec4 near_back = row0_0 + wf * (row0_1 - row0_0);
+    vec4 far_back = row1_0 + wf * (row1_1 - row1_0);
+    vec4 full = near_back + wb * (far_back - near_back);
+    // A segment of another length: alpha' = 1 - (1 - alpha)^(length / d), colour scaled with it.
+    if (length_mm == step_mm || !(full.a > 0.0)) return full;
+    float alpha = 1.0 - pow(1.0 - full.a, length_mm / step_mm);
+    return vec4(full.rgb * (alpha / full.a), alpha);
+}
+// [/quote:gpu_preintegration_lookup]
+
 // ---- the DDA's step into the next macro cell (CellWalk::walk, common/macro_cells.h) ----------
 // The axes whose face the ray crosses first move on (two or three at an edge or a corner).
 // Rounding may carry the DDA out of the grid just before the ray ends: it then stays in the last
@@ -78,6 +176,12 @@ void next_cell(float t_exit, ivec3 cell_step, vec3 t_delta, inout ivec3 cell, in
 void main() {
     colour = vec4(0.0);
     sample_count = 0.0;
+    // Each step's sample at fraction `offset` of it: 0.5, chapter 04's midpoints, or the pixel's
+    // jitter (docs/05, eq. 1), the pixel's row counted from the top as the C++ counts it.
+    float offset = 0.5;
+#ifdef JITTER
+    offset = pixel_jitter(int(gl_FragCoord.x), int(image_size.y) - 1 - int(gl_FragCoord.y), 0u);
+#endif
 
     // [quote:gpu_ray] the pixel's ray, into voxel coordinates, the slab test, the steps
     // ---- the camera ray through this pixel's centre (Camera::ray_through_pixel) ---------------
@@ -119,7 +223,7 @@ void main() {
     if (residual_mm < 0.0) residual_mm = 0.0;                       // rounding of the floor
     if (residual_mm >= step_mm) { ++full_steps; residual_mm -= step_mm; }
     vec3 step_voxel = step_mm * direction_voxel;                    // one full step, voxels
-    vec3 residual_voxel = entry_voxel + (float(full_steps) * step_mm + 0.5 * residual_mm) * direction_voxel;
+    vec3 residual_voxel = entry_voxel + (float(full_steps) * step_mm + offset * residual_mm) * direction_voxel;
     // [/quote:gpu_ray]
 
     // ---- the macro cells along the ray: a 3D DDA (CellWalk::walk, common/macro_cells.h) --------
@@ -144,10 +248,10 @@ void main() {
     float max_value = -3.0e38;                                     // the same in the volume's units
     while (k < full_steps) {
         float t_exit = min(min(t_next.x, t_next.y), t_next.z);    // where the ray leaves this cell
-        int k_end = int(clamp(ceil(t_exit * steps_per_mm - 0.5), float(k), float(full_steps)));
+        int k_end = int(clamp(ceil(t_exit * steps_per_mm - offset), float(k), float(full_steps)));
         if (texelFetch(cell_texture, cell, 0).r > max(max_value, window_lo)) {   // else: skip it
             for (; k < k_end; ++k, ++samples)
-                max_texel = max(max_texel, sample_volume(entry_voxel + (float(k) + 0.5) * step_voxel));
+                max_texel = max(max_texel, sample_volume(entry_voxel + (float(k) + offset) * step_voxel));
             max_value = max_texel * value_scale + value_offset;    // the map increases: max commutes
             if (max_value >= window_hi) break;                     // white: the pixel is final
         }
@@ -163,6 +267,37 @@ void main() {
     float grey = clamp((max_value - window_lo) / (window_hi - window_lo), 0.0, 1.0);
     colour = vec4(vec3(grey), 1.0);
     sample_count = float(samples);
+#elif defined(PREINTEGRATE)
+    // [quote:gpu_preintegrated_loop] pre-integration: the segments between samples (march_segments), no skipping
+    // ---- chapter 05's pre-integrated compositing (docs/05, eq. 5-6; common/preintegration.h) ----
+    // Segment boundaries at the entry, at every sample entry + (k + offset) step and at the exit;
+    // each segment looked up by the values at its two ends.  Every end value is needed: no cell is
+    // skipped.  Between two samples a segment is exactly step_mm; the first and last are shorter.
+    float s_front = value_at(entry_voxel);
+    float t_previous = 0.0;
+    bool terminated = false;
+    for (int k = 0; !terminated; ++k) {
+        float t = (float(k) + offset) * step_mm;                   // computed, not accumulated
+        if (t >= length_mm) break;
+        if (t > t_previous) {
+            vec3 p_voxel = entry_voxel + (float(k) + offset) * step_voxel;   // the segment's back end
+            float s_back = value_at(p_voxel);
+            vec4 segment_rgba = lookup_segment(s_front, s_back, k == 0 ? t : step_mm);
+            colour += (1.0 - colour.a) * shade(segment_rgba, p_voxel, direction);   // "under" (docs/04, eq. 2)
+            s_front = s_back;
+            t_previous = t;
+            ++samples;
+            terminated = colour.a >= 1.0 - ert_epsilon;            // early ray termination
+        }
+    }
+    if (!terminated && length_mm > t_previous) {                   // the last segment, to the exit
+        vec3 exit_voxel = entry_voxel + length_mm * direction_voxel;
+        vec4 segment_rgba = lookup_segment(s_front, value_at(exit_voxel), length_mm - t_previous);
+        colour += (1.0 - colour.a) * shade(segment_rgba, exit_voxel, direction);
+        ++samples;
+    }
+    // [/quote:gpu_preintegrated_loop]
+    sample_count = float(samples);
 #else
     // [quote:gpu_composite] front to back over the visible cells, until nearly opaque; the residual step
     // ---- front-to-back compositing with early ray termination (chapter 04) ---------------------
@@ -171,13 +306,14 @@ void main() {
     bool terminated = false;
     while (k < full_steps && !terminated) {
         float t_exit = min(min(t_next.x, t_next.y), t_next.z);    // where the ray leaves this cell
-        int k_end = int(clamp(ceil(t_exit * steps_per_mm - 0.5), float(k), float(full_steps)));
+        int k_end = int(clamp(ceil(t_exit * steps_per_mm - offset), float(k), float(full_steps)));
         if (texelFetch(cell_texture, cell, 0).r != 0.0) {          // else: invisible, skip it
             for (; k < k_end; ++k) {
                 ++samples;
-                // [exercise:front_to_back] sample k at its midpoint, classify it, "under", stop once nearly opaque
-                float value = sample_volume(entry_voxel + (float(k) + 0.5) * step_voxel) * value_scale + value_offset;
-                vec4 sample_rgba = lookup(value);                  // (alpha_s c, alpha_s)
+                // [exercise:front_to_back] sample k at k + offset steps (0.5 without --jitter), classify and shade() it, "under", stop once nearly opaque
+                vec3 p_voxel = entry_voxel + (float(k) + offset) * step_voxel;   // offset 0.5: the midpoint
+                float value = sample_volume(p_voxel) * value_scale + value_offset;
+                vec4 sample_rgba = shade(lookup(value), p_voxel, direction);   // (alpha_s c, alpha_s), --shade: lit
                 colour += (1.0 - colour.a) * sample_rgba;          // "under" (docs/04, eq. 2)
                 if (colour.a >= 1.0 - ert_epsilon) { terminated = true; break; }   // early ray termination
                 // [/exercise:front_to_back]
@@ -194,7 +330,7 @@ void main() {
             float alpha_r = sample_rgba.a >= 1.0 ? 1.0 : 1.0 - pow(1.0 - sample_rgba.a, residual_mm / step_mm);
             sample_rgba *= alpha_r / sample_rgba.a;
         }
-        colour += (1.0 - colour.a) * sample_rgba;
+        colour += (1.0 - colour.a) * shade(sample_rgba, residual_voxel, direction);
         ++samples;
     }
     // [/quote:gpu_composite]

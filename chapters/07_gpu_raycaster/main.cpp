@@ -5,6 +5,8 @@
 // finds its ray and the box, and marches through the volume held in a 3D texture, reading the
 // transfer function from a 1D texture built from the same TransferTable as the CPU chapters.
 // Headless by default (OSMesa, Mesa's llvmpipe); --window opens an interactive GLFW window.
+// Chapter 05's three fixes are options here too, in GLSL with the same math (docs/07, "Chapter 05's
+// options on the GPU"): --jitter on, --shade, --preintegrate.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,7 +27,9 @@
 #include "gl_program.h"
 #include "image.h"
 #include "parallel_rows.h"
+#include "preintegration.h"
 #include "render_target.h"
+#include "shading.h"
 #include "transfer_function.h"
 #include "volume_source.h"
 #include "volume_texture.h"
@@ -43,6 +47,10 @@ struct Settings {
     std::string skip = "on";               // empty-space skipping by macro cells: on | off (same image)
     bool window = false;                   // open a GLFW window instead of rendering headless
     int window_frames = 0;                 // > 0: the window renders this many frames, saves, exits
+    std::string jitter = "off";            // on: chapter 05's per-pixel sample offset (docs/05, eq. 1) | off
+    bool shade = false;                    // --shade: chapter 05's headlight Blinn-Phong (docs/05, eq. 3-4)
+    bool preintegrate = false;             // --preintegrate: chapter 05's 2D table (docs/05, eq. 5-6)
+    float gradient_floor = 1e-3f;          // no shading below this |gradient|: value range per voxel (chapter 05's)
 };
 
 // The MIP grey window, chapter 02's rule: the CT (int16, HU) gets the benchmark's 0..2000 HU,
@@ -76,11 +84,32 @@ struct Scene {
     GreyWindow grey{0.0f, 1.0f};   // MIP only
     float step_mm = 1.0f;          // the full ray step, mm
     float ert_epsilon = 0.0f;      // early ray termination threshold
+    ShadingSettings shading;       // --shade: chapter 05's coefficients and gradient floor (common/shading.h)
+    PreIntegrationTable preintegrated;     // --preintegrate: per (front, back) value pair, for step_mm
+    GLuint preintegration_texture = 0;     // the same as an N x N 2D texture
 };
 
 // The table of chapter 04: over the volume's value range, opacity corrected for the step.
 TransferTable make_table(const TransferFunction& tf, const Volume& volume, float step_mm) {
     return TransferTable(tf, step_mm, volume.value_min, volume.value_max);
+}
+
+// Chapter 05's pre-integrated table for this step, over the same values (docs/05, eq. 5-6).
+PreIntegrationTable make_preintegrated(const TransferFunction& tf, const Volume& volume, float step_mm) {
+    return PreIntegrationTable(tf, step_mm, volume.value_min, volume.value_max);
+}
+
+// The table as a GL_RGBA32F 2D texture, texel (front, back) = rgba[front + N back]: the shader
+// reads it only by texelFetch and interpolates as the C++ does, so no filtering mode matters.
+GLuint upload_preintegration_texture(const PreIntegrationTable& table, GLuint texture = 0) {
+    if (texture == 0) glGenTextures(1, &texture);
+    glBindTexture(GL_TEXTURE_2D, texture);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, table.entries, table.entries, 0, GL_RGBA, GL_FLOAT, table.rgba.data());
+    check_gl("uploading the pre-integration texture");
+    return texture;
 }
 
 // Sets every uniform of shaders/07_raycast.frag from the C++ objects of the same names.
@@ -114,6 +143,18 @@ void set_uniforms(GLuint program, const Scene& scene, const Camera& camera) {
     glUniform1i(location("cell_texture"), 2);
     glUniform3i(location("cell_dims"), volume.cells.dims.x, volume.cells.dims.y, volume.cells.dims.z);
     glUniform1f(location("cell_voxels"), float(volume.cells.cell_voxels));
+    const ShadingSettings& shading = scene.shading;   // --shade (unused otherwise)
+    glUniform1f(location("ambient"), shading.ambient);
+    glUniform1f(location("diffuse"), shading.diffuse);
+    glUniform1f(location("specular"), shading.specular);
+    glUniform1f(location("shininess"), shading.shininess);
+    glUniform1f(location("gradient_floor_per_mm"), shading.gradient_floor_per_mm);
+    const PreIntegrationTable& preintegrated = scene.preintegrated;   // --preintegrate (unused otherwise)
+    glUniform1i(location("preintegration_texture"), 3);
+    glUniform1i(location("preintegration_entries"), preintegrated.entries);
+    glUniform1f(location("preintegration_value_lo"), preintegrated.value_lo);
+    glUniform1f(location("preintegration_index_scale"),   // as PreIntegrationTable computes it
+                float(preintegrated.entries - 1) / (preintegrated.value_hi - preintegrated.value_lo));
 }
 
 // One frame: every pixel of `target` runs the fragment shader once.
@@ -127,13 +168,20 @@ void draw(GLuint program, bool mip, const Scene& scene, const Camera& camera, co
     glBindTexture(GL_TEXTURE_1D, scene.transfer_texture);
     glActiveTexture(GL_TEXTURE2);
     glBindTexture(GL_TEXTURE_3D, mip ? scene.mip_cells : scene.composite_cells);
+    glActiveTexture(GL_TEXTURE3);
+    glBindTexture(GL_TEXTURE_2D, scene.preintegration_texture);
     glDrawArrays(GL_TRIANGLES, 0, 3);   // the full-screen triangle (shaders/07_raycast.vert)
 }
 
-GLuint load_raycaster(const std::string& ray, const std::string& interpolation) {
-    return load_program("07_raycast.vert", "07_raycast.frag",
-                        {ray == "max" ? "RAY_MAX" : "RAY_COMPOSITE",
-                         interpolation == "nearest" ? "INTERP_NEAREST" : "INTERP_LINEAR"});
+// The shader variant: ray function, reconstruction, and chapter 05's options (shading and
+// pre-integration for composite only, as in chapter 05).
+GLuint load_raycaster(const std::string& ray, const Settings& settings) {
+    std::vector<std::string> defines = {ray == "max" ? "RAY_MAX" : "RAY_COMPOSITE",
+                                        settings.interpolation == "nearest" ? "INTERP_NEAREST" : "INTERP_LINEAR"};
+    if (settings.jitter == "on") defines.push_back("JITTER");
+    if (settings.shade && ray != "max") defines.push_back("SHADE");
+    if (settings.preintegrate && ray != "max") defines.push_back("PREINTEGRATE");
+    return load_program("07_raycast.vert", "07_raycast.frag", defines);
 }
 
 // ---- the interactive window (docs/07, "The window") -------------------------------------------
@@ -142,8 +190,7 @@ GLuint load_raycaster(const std::string& ray, const std::string& interpolation) 
 int run_window(AppWindow& window, Settings& settings, Scene& scene, const Volume& volume,
                const std::vector<std::string>& tf_names) {
     CommonOptions& view = settings.common;
-    const GLuint programs[2] = {load_raycaster("composite", settings.interpolation),
-                                load_raycaster("max", settings.interpolation)};
+    const GLuint programs[2] = {load_raycaster("composite", settings), load_raycaster("max", settings)};
     bool mip = settings.ray == "max";
     std::size_t tf_index = 0;
     TransferFunction tf = load_transfer_function(tf_names[tf_index]);
@@ -177,6 +224,10 @@ int run_window(AppWindow& window, Settings& settings, Scene& scene, const Volume
             scene.table = make_table(tf, volume, scene.step_mm);
             upload_transfer_texture(scene.table, scene.transfer_texture);
             upload_cell_texture(scene.volume, &scene.table, scene.skip, scene.composite_cells);
+            if (settings.preintegrate) {
+                scene.preintegrated = make_preintegrated(tf, volume, scene.step_mm);
+                upload_preintegration_texture(scene.preintegrated, scene.preintegration_texture);
+            }
         }
         window.framebuffer_size(width, height);
         if (width < 1 || height < 1) continue;   // minimised
@@ -237,6 +288,13 @@ int main(int argc, char** argv) {
     app.add_option("--window-frames", settings.window_frames,
                    "with --window: render N frames, save the last to --out and exit (for tests)")
         ->check(CLI::Range(1, 100000));
+    app.add_option("--jitter", settings.jitter,
+                   "on: move each ray's samples by an offset hashed from its pixel, chapter 05's (no wood "
+                   "grain; the same image every run); off: chapter 04's midpoints")
+        ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
+    app.add_flag("--shade", settings.shade, "light each sample by chapter 05's Blinn-Phong with a headlight (composite)");
+    app.add_flag("--preintegrate", settings.preintegrate,
+                 "classify segments between samples by chapter 05's pre-integrated 2D table (composite)");
 
     return run_chapter(app, argc, argv, [&] {
         CommonOptions& common = settings.common;
@@ -253,6 +311,10 @@ int main(int argc, char** argv) {
         settings.tf = resolve_tf(settings.tf, volume);
         const TransferFunction tf = load_transfer_function(settings.tf);
         scene.table = make_table(tf, volume, scene.step_mm);
+        // Chapter 05's shading constants: VTK's coefficients, the floor in value units per mm (docs/05, eq. 3).
+        scene.shading.gradient_floor_per_mm =
+            settings.gradient_floor * (volume.value_max - volume.value_min) / float(smallest_spacing);
+        if (settings.preintegrate) scene.preintegrated = make_preintegrated(tf, volume, scene.step_mm);
 
         // ---- a context: headless OSMesa, or the window's ----------------------------------------
         // llvmpipe reads LP_NUM_THREADS when the context is made: --threads sets it.
@@ -273,6 +335,7 @@ int main(int argc, char** argv) {
         scene.skip = settings.skip == "on";
         scene.composite_cells = upload_cell_texture(scene.volume, &scene.table, scene.skip);
         scene.mip_cells = upload_cell_texture(scene.volume, nullptr, scene.skip);
+        if (settings.preintegrate) scene.preintegration_texture = upload_preintegration_texture(scene.preintegrated);
 
         if (window) {
             std::vector<std::string> tf_names = {settings.tf};
@@ -282,7 +345,7 @@ int main(int argc, char** argv) {
         }
 
         // ---- headless: draw into a float framebuffer, read it back -----------------------------
-        const GLuint program = load_raycaster(settings.ray, settings.interpolation);
+        const GLuint program = load_raycaster(settings.ray, settings);
         const Camera camera = orbit_camera(volume.bounds_min_mm(), volume.bounds_max_mm(), common.azimuth_deg,
                                            common.elevation_deg, common.fov_deg, common.width, common.height,
                                            common.distance_scale);
@@ -309,13 +372,18 @@ int main(int argc, char** argv) {
                                             {{"ray", json_string(settings.ray)},
                                              {"interp", json_string(settings.interpolation)},
                                              {"texture", json_string(scene.volume.format_name)},
+                                             {"jitter", json_string(settings.jitter)},
+                                             {"shade", settings.shade ? "true" : "false"},
+                                             {"preintegrate", settings.preintegrate ? "true" : "false"},
                                              {"gl_renderer", json_string(renderer)}})
                                     .c_str());
         } else {
-            std::printf("ch07: %s as %s, %d x %d rays, step %.4g mm, --ray %s: %llu samples, %.1f ms -> %s\n",
+            std::printf("ch07: %s as %s, %d x %d rays, step %.4g mm, --ray %s --jitter %s%s%s: %llu samples, "
+                        "%.1f ms -> %s\n",
                         volume.name.c_str(), scene.volume.format_name, common.width, common.height,
-                        double(scene.step_mm), settings.ray.c_str(), (unsigned long long)samples, ms,
-                        common.out.c_str());
+                        double(scene.step_mm), settings.ray.c_str(), settings.jitter.c_str(),
+                        settings.shade ? " --shade" : "", settings.preintegrate ? " --preintegrate" : "",
+                        (unsigned long long)samples, ms, common.out.c_str());
         }
         return 0;
     });

@@ -10,6 +10,9 @@ target_compile_definitions(test_gl_raycaster PRIVATE
   VR_SHADER_SOURCE_DIR="${CMAKE_SOURCE_DIR}/shaders"
   VR_TF_DIR="${CMAKE_SOURCE_DIR}/data/tf")
 add_dependencies(test_gl_raycaster ch07_gpu_raycaster ch02_sampling)
+# Chapter 05's options (--jitter, --shade, --preintegrate) are compared with chapter 05 itself.
+target_compile_definitions(test_gl_raycaster PRIVATE CH05_PROGRAM="$<TARGET_FILE:ch05_making_it_right>")
+add_dependencies(test_gl_raycaster ch05_making_it_right)
 if(TARGET ch04_front_to_back)
   target_compile_definitions(test_gl_raycaster PRIVATE CH04_PROGRAM="$<TARGET_FILE:ch04_front_to_back>")
   add_dependencies(test_gl_raycaster ch04_front_to_back)

@@ -25,10 +25,13 @@
 #include "camera.h"
 #include "chapter_process.h"
 #include "image.h"
+#include "jitter.h"
 #include "phantoms.h"
+#include "preintegration.h"
 #include "ray_box.h"
 #include "ray_march.h"
 #include "sampler.h"
+#include "shading.h"
 #include "transfer_function.h"
 #include "volume_file.h"
 #include "volume_source.h"
@@ -37,6 +40,7 @@ namespace {
 
 const std::string kCh07 = CH07_PROGRAM;
 const std::string kCh02 = CH02_PROGRAM;
+const std::string kCh05 = CH05_PROGRAM;
 const std::string kCranium = VR_CRANIUM_PATH;
 
 class Ch07 : public ::testing::Test {
@@ -115,6 +119,24 @@ double lit_fraction(const Image& image) {
 // on the other (a MIP hit is opaque): those are counted and must be under 0.5% of the image.
 // The tests print the worst ratio error / bound; a texel-centre mistake exceeds it by 100x
 // (NaiveTexelCentresFailTheBound).
+//
+// Chapter 05's options (against ch05 with the same options; docs/07, "Chapter 05's options"):
+//  * --jitter on: the offset is the same uint hash on both sides, exact (24 bits in a float), so
+//    the samples sit at entry + (k + o) step on both and the bound above holds unchanged.
+//  * --shade: a sample's output colour is a * shade(c, g).  Its classification moves as above
+//    (d_k), and the shaded colour depends on C and a with gain <= ambient + diffuse + specular
+//    = 1.2, so the colour term is (1 + 1.2) d_k.  The gradient g_i = (v(p + e_i) - v(p - e_i)) /
+//    (span spacing_i) has two samples moved by e each, plus the texture's rounding (1e-6 of G)
+//    and the texel-to-value map (1.2e-7 |v|max): |dg_i| <= 2 (G dp + r) / (span spacing_i).  The
+//    unit normal then moves by |dn| <= min(2, 2 |dg| / |g|), the lit colour by <= (diffuse +
+//    specular shininess) |dn| (d/dx x^s <= s on [0, 1]), the gate's weight by <= |dg| / floor;
+//    pow on llvmpipe adds 1e-5.  The sum, times a_k, is added to the colour bound.
+//  * --preintegrate: a segment reads the 2D table bilinearly at (s_front, s_back) with the same
+//    float operations on both sides (texelFetch of the same RGBA32F entries), so it moves by
+//    S_front e_front + S_back e_back, the table's steepest slopes along each axis over the
+//    entries the two values can reach.  A shorter first / last segment of fraction r = l / d has
+//    alpha' = 1 - (1 - a)^r, whose slope is at most F = max(1, r (1 - a_hi)^(r - 1)): such a
+//    segment's alpha moves by F d, its colour by (F + 2) d.
 constexpr double kPositionError = 5e-4;   // voxels
 
 struct Scene {
@@ -123,6 +145,15 @@ struct Scene {
     std::string ray = "composite";        // composite (vs ch04) | max (vs ch02)
     int width = 160, height = 160;
     double azimuth = 0.0, elevation = 0.0, distance = 1.0, fov = 30.0;
+    bool jitter = false, shade = false, preintegrate = false;   // chapter 05's options: against ch05
+
+    bool chapter05() const { return jitter || shade || preintegrate; }
+    std::vector<std::string> chapter05_options() const {
+        std::vector<std::string> a = {"--jitter", jitter ? "on" : "off"};
+        if (shade) a.push_back("--shade");
+        if (preintegrate) a.push_back("--preintegrate");
+        return a;
+    }
 
     std::vector<std::string> args() const {
         std::vector<std::string> a = {"--volume", volume, "--width", std::to_string(width), "--height",
@@ -215,6 +246,63 @@ Bounds error_bounds(const Scene& scene, const Volume& volume) {
     std::vector<float> values(volume.voxel_count());   // the CPU's samples, for T_k
     for (std::size_t v = 0; v < values.size(); ++v) values[v] = visit_voxels(volume, [v](const auto* data) { return float(data[v]); });
     const VoxelGrid<float> grid(volume, values.data());
+    auto gradient_near = [&](glm::vec3 p) {   // G of the cell p is in
+        const glm::ivec3 cell = glm::clamp(glm::ivec3(glm::max(p, glm::vec3(0.0f))), glm::ivec3(0), volume.dims - 1);
+        return double(gradient[volume.index(cell.x, cell.y, cell.z)]);
+    };
+
+    // --shade: chapter 05's constants, and the error of the lit colour per unit alpha (see above).
+    ShadingSettings shading;
+    shading.gradient_floor_per_mm = 1e-3f * (volume.value_max - volume.value_min) / float(smallest_spacing);
+    const glm::vec3 spacing(volume.spacing_mm);
+    const double value_rounding = 1.2e-7 * std::max(std::abs(double(volume.value_min)), std::abs(double(volume.value_max)));
+    auto shading_error = [&](glm::vec3 p, double position_error) {
+        const glm::vec3 g = gradient_per_mm(grid, p, Interpolation::linear, spacing);
+        double dg_squared = 0.0;
+        for (int axis = 0; axis < 3; ++axis) {
+            glm::vec3 hi = p, lo = p;
+            hi[axis] = std::fmin(p[axis] + 1.0f, grid.max_position[axis]);
+            lo[axis] = std::fmax(p[axis] - 1.0f, 0.0f);
+            const double span = double(hi[axis] - lo[axis]);
+            if (!(span > 0.0)) continue;
+            const double G = std::max({gradient_near(p), gradient_near(hi), gradient_near(lo)});
+            const double dg = 2.0 * (G * position_error + 1e-6 * G + value_rounding) / (span * double(spacing[axis]));
+            dg_squared += dg * dg;
+        }
+        const double dg = std::sqrt(dg_squared), g_length = double(glm::length(g));
+        const double floor_per_mm = double(shading.gradient_floor_per_mm);
+        if (g_length + dg <= floor_per_mm) return 0.0;   // unshaded on both sides
+        const double dn = g_length > 0.0 ? std::min(2.0, 2.0 * dg / g_length) : 2.0;   // |n - n'|
+        const double gate = g_length - dg < 2.0 * floor_per_mm ? std::min(1.0, dg / floor_per_mm) : 0.0;
+        return double(shading.diffuse + shading.specular * shading.shininess) * dn + gate + 1e-5;
+    };
+
+    // --preintegrate: chapter 05's table, and its steepest slopes per value unit along front and back.
+    const PreIntegrationTable preintegrated = scene.preintegrate
+        ? PreIntegrationTable(tf, step_mm, volume.value_min, volume.value_max) : PreIntegrationTable();
+    const int pre_n = preintegrated.entries;
+    const double pre_index_scale = pre_n > 1 ? double(pre_n - 1) / double(preintegrated.value_hi - preintegrated.value_lo) : 1.0;
+    auto segment_slopes = [&](float s_front, double e_front, float s_back, double e_back) {
+        auto index_range = [&](double v_lo, double v_hi) {
+            const double last = double(pre_n - 1);
+            return glm::ivec2(std::max(0, int(std::clamp((v_lo - preintegrated.value_lo) * pre_index_scale, 0.0, last)) - 1),
+                              std::min(pre_n - 2, int(std::clamp((v_hi - preintegrated.value_lo) * pre_index_scale, 0.0, last)) + 1));
+        };
+        const glm::ivec2 f = index_range(s_front - e_front, s_front + e_front);
+        const glm::ivec2 b = index_range(s_back - e_back, s_back + e_back);
+        glm::dvec2 slopes(0.0);
+        for (int back = b.x; back <= b.y + 1; ++back)
+            for (int front = f.x; front <= f.y + 1; ++front) {
+                const glm::vec4& here = preintegrated.rgba[std::size_t(front) + std::size_t(pre_n) * std::size_t(back)];
+                for (int c = 0; c < 4; ++c) {
+                    if (front + 1 < pre_n)
+                        slopes.x = std::max(slopes.x, std::abs(double(preintegrated.rgba[std::size_t(front + 1) + std::size_t(pre_n) * std::size_t(back)][c] - here[c])));
+                    if (back + 1 < pre_n)
+                        slopes.y = std::max(slopes.y, std::abs(double(preintegrated.rgba[std::size_t(front) + std::size_t(pre_n) * std::size_t(back + 1)][c] - here[c])));
+                }
+            }
+        return slopes * pre_index_scale;
+    };
 
     Bounds bounds;
     bounds.colour.assign(std::size_t(scene.width) * scene.height, 0.0);
@@ -239,21 +327,56 @@ Bounds error_bounds(const Scene& scene, const Volume& volume) {
             const double position_error = kPositionError + shift;
             double transmittance = 1.0, colour_bound = 0.0, alpha_bound = 0.0, worst_value_error = 0.0;
             int samples = 0;
-            march(ray, step_mm, [&](glm::vec3 p, float length_mm) {
-                const glm::ivec3 cell = glm::clamp(glm::ivec3(glm::max(p, glm::vec3(0.0f))), glm::ivec3(0), volume.dims - 1);
-                const double value_error = gradient[volume.index(cell.x, cell.y, cell.z)] * position_error;
+            const float offset = scene.jitter ? pixel_jitter(x, y) : 0.5f;   // chapter 05's, eq. 1
+            auto value_error_at = [&](glm::vec3 p) {
+                const double value_error = gradient_near(p) * position_error;
                 worst_value_error = std::max(worst_value_error, value_error);
-                ++samples;
-                if (scene.ray == "max") return true;
-                const float value = grid.linear_in_box(p);   // chapter 04's sample
-                const glm::vec4 rgba = length_mm < step_mm ? table.lookup_for_length(value, length_mm) : table.lookup(value);
-                const double slope = slope_over(value - value_error, value + value_error);
-                const double d = slope * value_error + slope / index_scale * 2.4e-4;
-                colour_bound += transmittance * 2.0 * d;
-                alpha_bound += transmittance * d;
-                transmittance *= 1.0 - double(rgba.a);
-                return true;
-            });
+                return value_error;
+            };
+            auto add_shading = [&](glm::vec3 p, const glm::vec4& rgba) {   // --shade: the lighting's own error
+                if (scene.shade) colour_bound += transmittance * double(rgba.a) * shading_error(p, position_error);
+            };
+            if (scene.preintegrate && scene.ray != "max") {   // march_segments, as chapter 05
+                float s_front = grid.linear_in_box(ray.entry_voxel);
+                double e_front = value_error_at(ray.entry_voxel);
+                march_segments(ray, step_mm, offset, [&](glm::vec3 p, float length_mm) {
+                    const float s_back = grid.linear_in_box(p);
+                    const double e_back = value_error_at(p);
+                    const glm::vec4 rgba = preintegrated.lookup(s_front, s_back, length_mm);
+                    const glm::dvec2 slopes = segment_slopes(s_front, e_front, s_back, e_back);
+                    const double d = slopes.x * e_front + slopes.y * e_back + (slopes.x + slopes.y) / pre_index_scale * 1e-5;
+                    double factor = 1.0;   // F: a shorter segment's alpha' = 1 - (1 - a)^r
+                    if (length_mm != step_mm) {
+                        const double r = double(length_mm) / double(step_mm);
+                        const double full_alpha = preintegrated.lookup(s_front, s_back).a;
+                        const double a_hi = std::min(full_alpha + d, 1.0 - 1e-7);
+                        factor = std::max(1.0, r * std::pow(1.0 - a_hi, r - 1.0));
+                    }
+                    colour_bound += transmittance * (factor + (scene.shade ? 2.2 : 2.0)) * d;
+                    alpha_bound += transmittance * factor * d;
+                    add_shading(p, rgba);
+                    transmittance *= 1.0 - double(rgba.a);
+                    s_front = s_back;
+                    e_front = e_back;
+                    ++samples;
+                    return true;
+                });
+            } else {
+                march_with_offset(ray, step_mm, offset, [&](glm::vec3 p, float length_mm) {
+                    const double value_error = value_error_at(p);
+                    ++samples;
+                    if (scene.ray == "max") return true;
+                    const float value = grid.linear_in_box(p);   // chapter 04's sample
+                    const glm::vec4 rgba = length_mm < step_mm ? table.lookup_for_length(value, length_mm) : table.lookup(value);
+                    const double slope = slope_over(value - value_error, value + value_error);
+                    const double d = slope * value_error + slope / index_scale * 2.4e-4;
+                    colour_bound += transmittance * (scene.shade ? 2.2 : 2.0) * d;   // shading's gain 1.2 on C, a
+                    alpha_bound += transmittance * d;
+                    add_shading(p, rgba);
+                    transmittance *= 1.0 - double(rgba.a);
+                    return true;
+                });
+            }
             const double arithmetic = samples * 2.0 * 1.1920929e-7 + 1e-6;   // (d)
             if (scene.ray == "max") {
                 bounds.colour[pixel] = worst_value_error / window + arithmetic;
@@ -304,6 +427,12 @@ void render_both(const Scene& scene, Image& gpu, Image& cpu, const std::vector<s
     ASSERT_EQ(scene.ray, "max") << "ch04_front_to_back is not built: the composite comparison needs it";
     const std::string cpu_program = kCh02;
 #endif
+    if (scene.chapter05()) {   // chapter 05's options: against chapter 05 with the same ones
+        const std::vector<std::string> options = scene.chapter05_options();
+        cpu = render_exr(kCh05, scene.args() + options + cpu_extra, scene.name + "_cpu");
+        gpu = render_exr(kCh07, scene.args() + options + gpu_extra, scene.name + "_gpu");
+        return;
+    }
     cpu = render_exr(cpu_program, scene.args() + cpu_extra, scene.name + "_cpu");
     gpu = render_exr(kCh07, scene.args() + gpu_extra, scene.name + "_gpu");
 }
@@ -393,6 +522,153 @@ TEST_F(Ch07, NaiveTexelCentresFailTheBound) {
     const Check check = check_against_bounds(gpu, cpu, error_bounds(scene, open_volume(scene.volume)));
     std::printf("naive texel mapping: worst error / bound %.1f\n", check.worst_ratio);
     EXPECT_GT(check.worst_ratio, 10.0);
+}
+
+// ---- chapter 05's options, against chapter 05 (docs/07, "Chapter 05's options on the GPU") ------------
+// The same bounds (see "The tolerance"), with the terms the options add.
+Scene jittered(Scene s) { s.jitter = true; return s; }
+Scene shaded(Scene s) { s.shade = true; return s; }
+Scene preintegrated(Scene s) { s.preintegrate = true; return s; }
+
+TEST_F(Ch07, JitterMatchesChapter05OnTheCt) { check_scene(jittered(untuned(ct("ct_jitter", "composite")))); }
+TEST_F(Ch07, JitterMatchesChapter05OnSheppLogan) { check_scene(jittered(untuned(phantom("shepp_jitter", "shepp-logan:64", "composite")))); }
+TEST_F(Ch07, JitteredMipMatchesChapter05OnTheCt) { check_scene(jittered(untuned(ct("ct_jitter_mip", "max")))); }
+TEST_F(Ch07, ShadingMatchesChapter05OnTheCt) { check_scene(shaded(untuned(ct("ct_shade", "composite")))); }
+TEST_F(Ch07, ShadingMatchesChapter05OnSheppLogan) { check_scene(shaded(untuned(phantom("shepp_shade", "shepp-logan:64", "composite")))); }
+TEST_F(Ch07, ShadingMatchesChapter05OnAnAnisotropicPhantom) { check_scene(shaded(untuned(phantom("aniso_shade", "aniso-sphere:33", "composite")))); }
+TEST_F(Ch07, PreIntegrationMatchesChapter05OnTheCt) { check_scene(preintegrated(untuned(ct("ct_pre", "composite")))); }
+TEST_F(Ch07, PreIntegrationMatchesChapter05OnSheppLogan) { check_scene(preintegrated(untuned(phantom("shepp_pre", "shepp-logan:64", "composite")))); }
+TEST_F(Ch07, AllThreeMatchChapter05OnTheCtFromInside) { check_scene(preintegrated(shaded(jittered(inside(ct("ct_all_inside", "composite")))))); }
+
+// The bounds are not loose enough to hide a mistake in the new code: the jitter hashed with the
+// row counted from the bottom (gl_FragCoord's), and central differences of texel values, not of
+// HU (value_scale forgotten: on the CT's GL_R16 every gradient falls under the floor).
+Check check_with_shader_edit(const Scene& scene, const std::string& from, const std::string& to) {
+    const Scratch scratch(test_output_path("edited_shaders_" + scene.name));
+    const std::filesystem::path dir = scratch.path;
+    std::filesystem::create_directories(dir);
+    std::filesystem::copy_file(std::filesystem::path(VR_SHADER_SOURCE_DIR) / "07_raycast.vert", dir / "07_raycast.vert");
+    std::ifstream in(std::filesystem::path(VR_SHADER_SOURCE_DIR) / "07_raycast.frag");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find(from), std::string::npos) << from;
+    if (text.find(from) != std::string::npos) text.replace(text.find(from), from.size(), to);
+    std::ofstream(dir / "07_raycast.frag") << text;
+    setenv("VR_SHADER_DIR", dir.c_str(), 1);
+    Image gpu, cpu;
+    render_both(scene, gpu, cpu);
+    unsetenv("VR_SHADER_DIR");
+    return check_against_bounds(gpu, cpu, error_bounds(scene, open_volume(scene.volume)));
+}
+
+TEST_F(Ch07, NaiveJitterAndShadingFailTheBound) {
+    const Check rows = check_with_shader_edit(jittered(untuned(phantom("naive_jitter", "shepp-logan:64", "composite"))),
+                                              "int(image_size.y) - 1 - int(gl_FragCoord.y)", "int(gl_FragCoord.y)");
+    const Check texels = check_with_shader_edit(shaded(untuned(ct("naive_shade", "composite"))),
+                                                "(value_at(hi) - value_at(lo))", "(sample_volume(hi) - sample_volume(lo))");
+    std::printf("jitter by gl_FragCoord's row: worst error / bound %.1f; gradient of texels, not HU: %.1f\n",
+                rows.worst_ratio, texels.worst_ratio);
+    EXPECT_GT(rows.worst_ratio, 3.0);     // the bound (1) broken several times over
+    EXPECT_GT(texels.worst_ratio, 3.0);
+}
+
+// ---- chapter 05's options do what they are for ---------------------------------------------------
+// Jitter: chapter 05's "ring energy" (tests/stability, WoodGrainWithoutJitter) on the GPU.  sphere:64
+// is 1 inside and 0 outside; a transfer function on its 0..1 transition is a thin translucent
+// shell.  Seen along the axis through the box's front face at a 3 mm step, every ray samples at
+// the same distances from the face, so the error (alpha against a 0.25 mm step) depends only on
+// the distance from the image centre: concentric rings.  Averaged over each one-pixel annulus
+// about the centre the rings survive and noise cancels; RMS over the annuli, weighted by pixels.
+double ring_energy(const Image& image, const Image& reference) {
+    const int side = image.width;
+    std::vector<double> annulus_sum(std::size_t(side), 0.0);
+    std::vector<int> annulus_pixels(std::size_t(side), 0);
+    for (int y = 0; y < side; ++y)
+        for (int x = 0; x < side; ++x) {
+            if (!(reference.at(x, y).a > 0.0f)) continue;   // through the shell only
+            const int annulus = int(std::hypot(x + 0.5 - 0.5 * side, y + 0.5 - 0.5 * side));
+            annulus_sum[std::size_t(annulus)] += double(image.at(x, y).a - reference.at(x, y).a);
+            ++annulus_pixels[std::size_t(annulus)];
+        }
+    double weighted = 0.0;
+    int pixels = 0;
+    for (int a = 0; a < side; ++a) {
+        if (annulus_pixels[std::size_t(a)] == 0) continue;
+        const double mean = annulus_sum[std::size_t(a)] / annulus_pixels[std::size_t(a)];
+        weighted += annulus_pixels[std::size_t(a)] * mean * mean;
+        pixels += annulus_pixels[std::size_t(a)];
+    }
+    return pixels ? std::sqrt(weighted / pixels) : INFINITY;
+}
+
+TEST_F(Ch07, JitterTurnsWoodGrainIntoNoise) {
+    const Scratch tf(test_output_path("gl_shell.tf"));
+    std::ofstream(tf.path) << "unit_distance_mm 1\nopacity 0.05 0\nopacity 0.2 0.1\nopacity 0.8 0.1\n"
+                              "opacity 0.95 0\ncolour 0 1 1 1\n";
+    const std::vector<std::string> view = {"--volume", "sphere:64", "--tf", tf.path, "--width", "128", "--height", "128",
+                                           "--azimuth", "0", "--elevation", "0", "--fov", "10", "--distance", "0.6",
+                                           "--ert", "0"};
+    const Image fine = render_exr(kCh07, view + std::vector<std::string>{"--step", "0.25"}, "grain_fine");
+    const Image off = render_exr(kCh07, view + std::vector<std::string>{"--step", "3"}, "grain_off");
+    const Image on = render_exr(kCh07, view + std::vector<std::string>{"--step", "3", "--jitter", "on"}, "grain_on");
+    const double rings_off = ring_energy(off, fine), rings_on = ring_energy(on, fine);
+    const double rms_off = difference(off, fine).rms, rms_on = difference(on, fine).rms;
+    std::printf("shell at a 3 mm step: ring energy %.4f without jitter, %.4f with (per-pixel RMS %.4f, %.4f)\n",
+                rings_off, rings_on, rms_off, rms_on);
+    EXPECT_LT(rings_on, 0.5 * rings_off) << "jitter: the rings become noise";
+    EXPECT_GT(lit_fraction(fine), 0.3) << "the shell should fill most of the image";
+}
+
+// Skipping stays exact with jitter: the cell boundaries follow the offset (k_end).
+TEST_F(Ch07, SkippingEmptySpaceChangesNothingWithJitter) {
+    for (const std::string ray : {"composite", "max"}) {
+        const std::vector<std::string> args = untuned(ct("skip_jitter", ray)).args() + std::vector<std::string>{"--jitter", "on"};
+        const Image on = render_exr(kCh07, args, "skip_jitter_on_" + ray);
+        const Image off = render_exr(kCh07, args + std::vector<std::string>{"--skip", "off"}, "skip_jitter_off_" + ray);
+        EXPECT_LE(difference(on, off).max_abs, 1e-6) << ray;
+        EXPECT_GT(lit_fraction(on), 0.05) << ray;
+    }
+}
+
+// Shading: box:24 is flat inside and outside the cube (zero gradients but at the faces: the
+// zero-gradient pitfall, a NaN normal without the gate); Shepp-Logan has gradients everywhere.
+// The lit image differs from the unlit one and stays finite and in [0, 1].
+TEST_F(Ch07, ShadingLightsTheImageAndStaysFiniteAndInRange) {
+    for (const std::string volume : {"box:24", "shepp-logan:48"}) {
+        const std::vector<std::string> args = {"--volume", volume, "--width", "64", "--height", "48", "--azimuth", "25",
+                                               "--elevation", "15"};
+        const Image lit = render_exr(kCh07, args + std::vector<std::string>{"--shade"}, "shade_" + volume.substr(0, 3));
+        const Image unlit = render_exr(kCh07, args, "unlit_" + volume.substr(0, 3));
+        int bad = 0;
+        for (const glm::vec4& p : lit.rgba)
+            for (int c = 0; c < 4; ++c) bad += !(p[c] >= 0.0f && p[c] <= 1.0f);
+        EXPECT_EQ(bad, 0) << volume;
+        EXPECT_GT(difference(lit, unlit).max_abs, 0.05) << volume << ": shading must change the colours";
+        EXPECT_LE(difference(lit, unlit).max_abs, 1.0) << volume;
+    }
+}
+
+// Pre-integration: chapter 05's test on the GPU.  ramp:64 rises from 0 to 1 along x over 200 mm;
+// a box transfer function on [0.45, 0.55] is a 20 mm slab of opacity 0.1 per mm.  Seen along x
+// every central ray crosses the whole slab: alpha = 1 - 0.9^20.  At a 50 mm step the samples
+// straddle it: post-classification misses it, pre-integration integrates it.
+TEST_F(Ch07, PreIntegrationHoldsABoxTransferFunctionAtABigStep) {
+    const Scratch tf(test_output_path("gl_box.tf"));
+    std::ofstream(tf.path) << "unit_distance_mm 1\nopacity 0.45 0\nopacity 0.45 0.1\nopacity 0.55 0.1\n"
+                              "opacity 0.55 0\ncolour 0 1 1 1\n";
+    const std::vector<std::string> view = {"--volume", "ramp:64", "--tf", tf.path, "--width", "24", "--height", "24",
+                                           "--azimuth", "90", "--elevation", "0", "--fov", "10", "--ert", "0"};
+    auto alpha_error = [&](const std::vector<std::string>& extra) {
+        const Image image = render_exr(kCh07, view + extra, "gl_box");
+        double worst = 0.0;
+        for (int y = 6; y < 18; ++y)        // central pixels: within 2 degrees of the axis
+            for (int x = 6; x < 18; ++x) worst = std::max(worst, std::abs(double(image.at(x, y).a) - (1.0 - std::pow(0.9, 20.0))));
+        return worst;
+    };
+    const double pre = alpha_error({"--step", "50", "--preintegrate"});
+    const double post = alpha_error({"--step", "50"});
+    std::printf("box slab at a 50 mm step on the GPU: alpha error %.4f pre-integrated, %.4f post-classified\n", pre, post);
+    EXPECT_LT(pre, 0.02) << "pre-integration: the slab is integrated between samples";
+    EXPECT_GT(post, 0.5) << "post-classification at a 50 mm step misses the 20 mm slab";
 }
 
 // ---- nearest reconstruction (texelFetch) -----------------------------------------------------------
@@ -526,7 +802,7 @@ TEST_F(Ch07, BadOptionsAreOneLineErrors) {
     const std::string image = test_output_path("bad.png");
     const std::vector<std::vector<std::string>> cases = {
         {"--grey", "2000,0"}, {"--window-frames", "3"}, {"--tf", "/no/such.tf"}, {"--volume", "/no/such.nrrd"},
-        {"--ray", "sum"}, {"--window", "--frames", "3"}};
+        {"--ray", "sum"}, {"--window", "--frames", "3"}, {"--jitter", "maybe"}};
     for (const auto& bad : cases) {
         const ProgramResult result = run_program(kCh07, std::vector<std::string>{"--volume", "sphere:16", "--out", image} + bad);
         EXPECT_NE(result.exit_code, 0) << bad[0];

@@ -22,5 +22,19 @@ vr_add_golden(ch07_shepp_logan PROGRAM ch07_gpu_raycaster
 vr_add_golden(ch07_ct_inside PROGRAM ch07_gpu_raycaster
   ARGS --volume ${CRANIUM_PATH} --width 192 --height 192 --azimuth 200 --elevation 10 --distance 0.1 --fov 100
   LABELS gl REASON "${ch07_reason}")
+# Chapter 05's options on the GPU, small: the CT from the side chapter 05's goldens use.
+# jitter at chapter 05's coarse 2.5 mm step (the error as fine noise, no rings);
+vr_add_golden(ch07_ct_jitter PROGRAM ch07_gpu_raycaster
+  ARGS --volume ${CRANIUM_PATH} --width 128 --height 128 --azimuth 30 --elevation 15 --step 2.5 --jitter on
+  LABELS gl REASON "${ch07_reason}")
+# shading (the skull's relief lit by the headlight, darker where it turns away);
+vr_add_golden(ch07_ct_shade PROGRAM ch07_gpu_raycaster
+  ARGS --volume ${CRANIUM_PATH} --width 128 --height 128 --azimuth 30 --elevation 15 --shade
+  LABELS gl REASON "${ch07_reason}")
+# pre-integration at a coarse 3 mm step (the whole skull, smooth, still there at that step).
+vr_add_golden(ch07_ct_preintegrate PROGRAM ch07_gpu_raycaster
+  ARGS --volume ${CRANIUM_PATH} --width 128 --height 128 --azimuth 30 --elevation 15 --step 3 --preintegrate
+  LABELS gl REASON "${ch07_reason}")
 set_tests_properties(golden.ch07_ct_composite golden.ch07_ct_mip golden.ch07_shepp_logan golden.ch07_ct_inside
+  golden.ch07_ct_jitter golden.ch07_ct_shade golden.ch07_ct_preintegrate
   PROPERTIES ENVIRONMENT "VR_EXPECT_RENDERER=llvmpipe")
