@@ -139,7 +139,8 @@ MIP_METHODS = [
     ("trilinear", "05_making_it_right", ["--ray", "max", "--jitter", "off"]),
     ("jitter", "05_making_it_right", ["--ray", "max", "--jitter", "on"]),
     ("voxel-cell skipping (ch02)", "02_sampling", ["--ray", "max"]),
-    ("skipping (ch06)", "06_making_it_fast", ["--ray", "max"]),
+    ("skipping (ch06 --refine-peak off)", "06_making_it_fast", ["--ray", "max", "--refine-peak", "off"]),
+    ("skipping + peak refined (ch06)", "06_making_it_fast", ["--ray", "max"]),
     ("GPU, llvmpipe (ch07)", "07_gpu_raycaster", ["--ray", "max"]),
 ]
 STEPS_FULL = [0.1, 0.2, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0, 2.8, 4.0]   # voxels (of the smallest spacing)
@@ -235,8 +236,8 @@ def speedup_sweep(sweep):
         "max": [
             ("every sample (ch05 --jitter off)", "05_making_it_right", ["--ray", "max", "--jitter", "off"]),
             ("voxel-cell skipping (ch02)", "02_sampling", ["--ray", "max"]),
-            ("macro cells (ch06 --skip cells)", "06_making_it_fast", ["--ray", "max", "--skip", "cells"]),
-            ("+ leaping (ch06)", "06_making_it_fast", ["--ray", "max"]),
+            ("macro cells (ch06 --skip cells)", "06_making_it_fast", ["--ray", "max", "--skip", "cells", "--refine-peak", "off"]),
+            ("+ leaping (ch06)", "06_making_it_fast", ["--ray", "max", "--refine-peak", "off"]),
         ],
     }
     for ray, steps in runs.items():

@@ -101,6 +101,18 @@ inline std::vector<std::uint8_t> visible_cells(const MacroCells& cells, const Tr
 // can round a few ulps past their largest corner (16 ulps of margin).
 inline float rounded_up(float v) { return v + std::fabs(v) * 1e-6f + 1e-30f; }
 
+// floor(x) clamped to [0, hi], without a call to floor (SSE2 has no rounding instruction): for
+// 0 < x < hi, int() truncation is floor(); x <= 0 (and NaN) gives 0, x >= hi gives hi.
+inline int floor_clamped(float x, int hi) { return x >= float(hi) ? hi : (x > 0.0f ? int(x) : 0); }
+
+// ceil(x) clamped to [0, hi] in the same way: for 0 < x < hi, int(x), plus 1 unless x is whole.
+inline int ceil_clamped(float x, int hi) {
+    if (!(x > 0.0f)) return 0;
+    if (x >= float(hi)) return hi;
+    const int i = int(x);
+    return i + (float(i) < x);
+}
+
 // Step 3, the DDA, set up once per ray (the reciprocals, so that restarting after a leap costs
 // no division): walk(t_start, visit) calls visit(cell, index, t_enter_mm, t_exit_mm) for each
 // cell the ray crosses from t = t_start on (its coordinates and its index in value_min /
@@ -130,7 +142,7 @@ struct CellWalk {
         glm::vec3 t_next;   // t of the next cell face per axis
         for (int axis = 0; axis < 3; ++axis) {
             const float p = ray.entry_voxel[axis], d = ray.direction_voxel[axis];
-            c[axis] = std::clamp(int(std::floor((p + t_start * d) * per_side)), 0, cells.dims[axis] - 1);
+            c[axis] = floor_clamped((p + t_start * d) * per_side, cells.dims[axis] - 1);
             t_next[axis] = step[axis] == 0 ? INFINITY
                                            : (float(c[axis] + (step[axis] > 0)) * side - p) * per_direction[axis];
         }
@@ -225,12 +237,19 @@ inline void march_skipping(const MacroCells& cells, const MarchSamples& samples,
     const float steps_per_mm = 1.0f / samples.step_mm;
     auto count_before = [&](float t) {            // samples with t_k < t, to rounding (step 1)
         if (t >= ray.length_mm) return count;
-        const int n = int(std::clamp(std::ceil(t * steps_per_mm - 0.5f), 0.0f, float(full)));
+        const int n = ceil_clamped(t * steps_per_mm - 0.5f, full);
         return n == full && count > full && samples.t_residual < t ? count : n;
     };
     const float side = float(cells.cell_voxels);
     const CellWalk walk(cells, ray);
     int k = 0;                                    // the next sample not yet taken or skipped
+    // Skipped cells do not move k one by one: k catches up once, at the next cell taken, to the
+    // last skipped cell's exit (the count is the same; a run of skipped cells costs no counting).
+    float t_skipped_to = -1.0f;                   // < 0: k is up to date
+    auto catch_up = [&] {
+        if (t_skipped_to >= 0.0f) k = std::max(k, count_before(t_skipped_to));
+        t_skipped_to = -1.0f;
+    };
     bool go = true;
     float t_start = 0.0f;
     // [quote:march_skipping] the walk: leap across empty boxes, skip invisible cells, take the rest
@@ -248,17 +267,24 @@ inline void march_skipping(const MacroCells& cells, const MarchSamples& samples,
                     }
                 if (t_leave > t_exit) {
                     k = std::max(k, count_before(t_leave));
+                    t_skipped_to = -1.0f;         // k is past every cell skipped before
                     t_start = t_leave;
                     leaped = t_leave < ray.length_mm;
                     return false;                 // restart the walk where the ray leaves the box
                 }
             }
+            if (skip_cell(cell)) {                // its samples are left out
+                t_skipped_to = t_exit;
+                return true;
+            }
+            catch_up();
             const int end = std::max(k, count_before(t_exit));
-            if (end > k && !skip_cell(cell)) go = take(k, end);
+            if (end > k) go = take(k, end);
             k = end;
             return go;
         });
     }
+    catch_up();
     if (go && k < count) take(k, count);
     // [/quote:march_skipping]
 }

@@ -4,7 +4,7 @@
 # Every picture docs/images/NN_*.png is a line of chapters/NN_name/renders.txt (the README's
 # first command renders the same lines into out/, at full size); here each is rendered again at
 # the size the page's copy has (256 x 256 for most), so the committed PNGs stay small.  Chapter
-# 05's side-by-side pictures are put together from its renders (oiiotool --mosaic, left to right).
+# 05's and 06's side-by-side pictures are put together from their renders (oiiotool --mosaic, left to right).
 # The charts (bench_*.png, sweep_*.png) come from the benchmarks instead: docs/benchmarks.md and
 # docs/speed_vs_accuracy.md give their commands.  Look at every changed picture before committing.
 set -eu
@@ -36,22 +36,24 @@ for dir in chapters/[0-9][0-9]_*/; do
     done
 done
 
-# side_by_side OUTPUT NAME... : chapter 05's renders NAME..., each as high as OUTPUT, in a row
+# side_by_side CHAPTER OUTPUT NAME... : CHAPTER's renders NAME..., each as high as OUTPUT, in a row
 side_by_side() {
-    output="docs/images/$1"; shift
+    chapter=$1
+    output="docs/images/$2"; shift 2
     height=$(height_of "$output")
     inputs=""
     for name in "$@"; do
-        render 05_making_it_right "$name" "$height" "$height" "$parts/$name"
+        render "$chapter" "$name" "$height" "$height" "$parts/$name"
         inputs="$inputs $parts/$name"
     done
-    echo "docs_images: 05_making_it_right -> $output"
+    echo "docs_images: $chapter -> $output"
     # shellcheck disable=SC2086
     oiiotool $inputs --mosaic "$#x1" -o "$output"
     remade=$((remade + 1))
 }
-side_by_side 05_wood_grain.png 05_ct_jitter_off.png 05_ct_jitter_on.png
-side_by_side 05_shading.png 05_ct_unshaded.png 05_ct_shade.png
-side_by_side 05_preintegration.png 05_ct_shell_step0.25.png 05_ct_shell_step3.png 05_ct_shell_step3_pre.png
+side_by_side 05_making_it_right 05_wood_grain.png 05_ct_jitter_off.png 05_ct_jitter_on.png
+side_by_side 05_making_it_right 05_shading.png 05_ct_unshaded.png 05_ct_shade.png
+side_by_side 05_making_it_right 05_preintegration.png 05_ct_shell_step0.25.png 05_ct_shell_step3.png 05_ct_shell_step3_pre.png
+side_by_side 06_making_it_fast 06_mip_refine_peak.png 06_ct_mip_step1.5.png 06_ct_mip_step1.5_refined.png 06_ct_mip_converged.png
 echo "docs_images: $remade pictures remade; changed (look at each before committing):"
 git status --short docs/images

@@ -6,9 +6,11 @@
 //    of cells that cannot change its pixel: for composite, where the transfer function is zero
 //    over the whole range; for MIP, where no value exceeds the maximum so far (docs/06, eq. 1-2);
 //    across boxes of such cells it leaps (eq. 3).  No sample moves, so the image is chapter
-//    04's bit for bit (chapter 05's with --jitter off, for MIP);
+//    04's bit for bit (chapter 05's with --jitter off, for MIP with --refine-peak off);
 //  * early ray termination, as in chapter 04; for MIP, once the maximum reaches white;
-//  * threads on tiles of 8 x 8 pixels instead of rows, for the cache.
+//  * threads on tiles of 8 x 8 pixels instead of rows, for the cache;
+//  * and one thing for accuracy, bought cheaply: MIP's peak refined by two more samples a quarter
+//    step either side of the brightest one (eq. 4), halving the error of a given step.
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -41,6 +43,7 @@ struct Settings {
     std::string tiles = "on";              // on: threads take 8 x 8 tiles | off: rows, as chapter 04
     int tile_pixels = 8;                   // tile side, pixels
     std::string window;                    // --ray max: "LO,HI" shown black and white; "" = auto
+    std::string refine_peak = "on";        // --ray max: probe a quarter step either side of the peak (eq. 4)
 };
 
 // The transfer function: ct-bone (the benchmark's) on the CT (int16, Hounsfield units), and
@@ -60,6 +63,7 @@ struct RayContext {
     const std::vector<std::uint8_t>* distance;  // per cell: cells to the nearest one to sample; or none
     bool skip;                     // false: no cell is skipped (for comparison)
     GreyWindow window;             // --ray max: black and white
+    bool refine_peak;              // --ray max: probe either side of the brightest sample (eq. 4)
 };
 
 // ---- front-to-back compositing over the cells that can show (docs/06, eq. 1) --------------------
@@ -70,13 +74,13 @@ struct RayContext {
 template <class Sample>
 glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, Sample&& sample, int& samples) {
     glm::vec4 in_front(0.0f);                   // nothing in front yet
-    samples = 0;
+    int read = 0;                               // samples read (a local: it stays in a register)
     const MarchSamples steps(ray, context.step_mm);   // march()'s samples, by number
     march_skipping(*context.cells, steps, [&](std::size_t cell) { return context.skip && !context.visible[cell]; },
                    [&](int k_begin, int k_end) {
         for (int k = k_begin; k < k_end; ++k) {
             const float value = sample(steps.position(k));
-            ++samples;
+            ++read;
             if (value < context.table->invisible_below) continue;   // transparent: nothing to add (docs/03)
             const glm::vec4 sample_rgba = k < steps.steps.full_steps ? context.table->lookup(value)
                                                                      : context.table->lookup_for_length(value, steps.length_mm(k));
@@ -85,6 +89,7 @@ glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, Sample&& samp
         }
         return true;
     }, context.distance);
+    samples = read;
     return in_front;
 }
 // [/quote:skipping_loop]
@@ -96,15 +101,31 @@ glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, Sample&& samp
 template <class Sample>
 float cast_max(const RayContext& context, const VoxelRay& ray, Sample&& sample, int& samples) {
     float max_value = -INFINITY;
-    samples = 0;
+    int k_max = -1;                             // the first sample that reached max_value
+    int read = 0;                               // samples read
     const MarchSamples steps(ray, context.step_mm);
     const std::vector<float>& cell_max = context.cells->value_max;
     march_skipping(*context.cells, steps, [&](std::size_t cell) {
         return context.skip && rounded_up(cell_max[cell]) <= std::max(max_value, context.window.lo);
     }, [&](int k_begin, int k_end) {
-        for (int k = k_begin; k < k_end; ++k, ++samples) max_value = std::max(max_value, sample(steps.position(k)));
+        for (int k = k_begin; k < k_end; ++k, ++read) {
+            const float value = sample(steps.position(k));
+            if (value > max_value) { max_value = value; k_max = k; }
+        }
         return !(context.skip && max_value >= context.window.hi);   // white: the pixel is final
     }, context.distance);
+    // [quote:refine_peak] the peak between two samples (docs/06, eq. 4)
+    // The ray's true maximum lies up to half a step from its brightest sample.  Two more samples, a
+    // quarter step before and after it, put one sample within an eighth of a step of the peak.
+    // Only inside the window: at or beyond white, or at or below black, the grey is clamped.
+    if (context.refine_peak && k_max >= 0 && context.window.lo < max_value && max_value < context.window.hi) {
+        const glm::vec3 quarter_step = (0.25f * steps.length_mm(k_max)) * ray.direction_voxel;
+        max_value = std::max({max_value, sample(steps.position(k_max) - quarter_step),
+                              sample(steps.position(k_max) + quarter_step)});
+        read += 2;
+    }
+    // [/quote:refine_peak]
+    samples = read;
     return max_value;
 }
 
@@ -154,6 +175,10 @@ int main(int argc, char** argv) {
     app.add_option("--window", settings.window,
                    "--ray max: LO,HI, the data values shown black and white (default: 0,2000 on int16 "
                    "data such as the CT; the volume's value range otherwise)");
+    app.add_option("--refine-peak", settings.refine_peak,
+                   "--ray max: on: two more samples a quarter step either side of each ray's brightest "
+                   "one (the maximum between samples, docs/06 eq. 4); off: chapter 05's MIP bit for bit")
+        ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
 
     return run_chapter(app, argc, argv, [&] {
         const CommonOptions& common = settings.common;
@@ -179,7 +204,7 @@ int main(int argc, char** argv) {
         const RayContext context{step_mm, &table,
                                  settings.ert_epsilon > 0.0f ? 1.0f - settings.ert_epsilon : INFINITY,
                                  &cells, visible, settings.skip == "leap" ? &distance : nullptr,
-                                 settings.skip != "off", window};
+                                 settings.skip != "off", window, settings.refine_peak == "on"};
 
         // ---- the camera -----------------------------------------------------------------------
         const Camera camera = orbit_camera(volume.bounds_min_mm(), volume.bounds_max_mm(),
@@ -252,6 +277,7 @@ int main(int argc, char** argv) {
                                              {"skip", json_string(settings.skip)},
                                              {"cell_voxels", std::to_string(settings.cell_voxels)},
                                              {"tiles", json_string(settings.tiles)},
+                                             {"refine_peak", json_string(settings.refine_peak)},
                                              {"samples_without_ert", std::to_string(samples_without_ert)},
                                              {"ert_sample_ratio", std::to_string(ert_speedup)},
                                              {"msamples_per_s", std::to_string(1e-3 * double(samples) / ms_per_frame)}})

@@ -1,9 +1,10 @@
 // Chapter 06 (docs/06_making_it_fast.md): the program makes chapter 04's image (chapter 05's
 // --jitter off for MIP) bit for bit, whatever it skips, however its threads share the pixels:
-//  * composite against chapter 04 and MIP against chapter 05, on phantoms and the CT, over
+//  * composite against chapter 04 and MIP (--refine-peak off) against chapter 05, on phantoms and the CT, over
 //    steps, reconstructions, views (a grazing one and one from inside the box) and cell sizes;
 //  * the same for --skip leap, cells and off, --tiles on and off, 1 and 2 threads;
 //  * early termination stays within its bound, eps times the brightest colour;
+//  * refining MIP's peak brings it closer to the converged image and never darkens a pixel;
 //  * skipping really leaves samples out (the "samples" count), and bad options write no image.
 #include <cmath>
 #include <filesystem>
@@ -58,7 +59,43 @@ TEST(Chapter06, CompositeIsChapter04BitForBit) {
 TEST(Chapter06, MipIsChapter05WithoutJitterBitForBit) {
     for (const auto& scene : scenes()) {
         const Image reference = render_exr(kChapter05, with(scene, {"--ray", "max", "--jitter", "off"}), "ch05");
-        EXPECT_TRUE(same_pixels(reference, render_exr(kProgram, with(scene, {"--ray", "max"}), "ch06"))) << scene[1];
+        EXPECT_TRUE(same_pixels(reference, render_exr(kProgram, with(scene, {"--ray", "max", "--refine-peak", "off"}),
+                                                      "ch06"))) << scene[1];
+    }
+}
+
+// MIP's maximum lies between samples, up to half a step from the brightest one.  Refining the
+// peak (docs/06, eq. 4: two more samples a quarter step either side of it) must bring the image
+// closer to the converged one (step 0.05 mm, refined).  At a kink of the trilinear field, the
+// usual place of the maximum, the error is the slope times the distance to the nearest sample:
+// on average h/4 without the probes, h/16 with them, so the ideal RMSE ratio is 1/4; a peak more
+// than half a step from the brightest sample (unequal slopes either side) gains less.  Bound:
+// 0.7 (measured 0.41 and 0.53 here, 0.33-0.67 over three phantoms and steps of 0.5-8 mm, 0.5 on
+// the CT, docs/06).  The probes only add samples, so no pixel may get darker.
+TEST(Chapter06, RefiningThePeakBringsMipCloserToConverged) {
+    for (const std::string volume : {"marschner-lobb:41", "shepp-logan:48"}) {
+        const std::vector<std::string> scene = {"--volume", volume, "--width", "48", "--height", "48", "--azimuth", "30",
+                                                "--elevation", "20", "--ray", "max"};
+        const Image converged = render_exr(kProgram, with(scene, {"--step", "0.05"}), "converged");
+        const Image plain = render_exr(kProgram, with(scene, {"--step", "2", "--refine-peak", "off"}), "plain");
+        const Image refined = render_exr(kProgram, with(scene, {"--step", "2", "--refine-peak", "on"}), "refined");
+        ASSERT_EQ(plain.rgba.size(), converged.rgba.size());
+        ASSERT_EQ(refined.rgba.size(), converged.rgba.size());
+        double plain_sq = 0.0, refined_sq = 0.0;
+        int darker = 0, brighter = 0;
+        for (std::size_t i = 0; i < converged.rgba.size(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                plain_sq += std::pow(double(plain.rgba[i][c]) - double(converged.rgba[i][c]), 2);
+                refined_sq += std::pow(double(refined.rgba[i][c]) - double(converged.rgba[i][c]), 2);
+                darker += refined.rgba[i][c] < plain.rgba[i][c];
+                brighter += refined.rgba[i][c] > plain.rgba[i][c];
+            }
+        const double n = 3.0 * double(converged.rgba.size());
+        const double plain_rmse = std::sqrt(plain_sq / n), refined_rmse = std::sqrt(refined_sq / n);
+        EXPECT_GT(plain_rmse, 1e-3) << volume << ": the coarse step should be visibly wrong without the probes";
+        EXPECT_LE(refined_rmse, 0.7 * plain_rmse) << volume << " plain " << plain_rmse << " refined " << refined_rmse;
+        EXPECT_EQ(darker, 0) << volume;
+        EXPECT_GT(brighter, int(0.1 * n)) << volume << ": the probes should act on many pixels";
     }
 }
 

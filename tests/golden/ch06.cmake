@@ -16,9 +16,15 @@ function(vr_ch06_matches name golden)
 endfunction()
 vr_ch06_matches(ch06_ct_bone_matches_ch04 ch04_ct_bone --tf ct-bone)
 vr_ch06_matches(ch06_ct_bone_side_matches_ch04 ch04_ct_bone_side --tf ct-bone --azimuth 60 --elevation 25)
-vr_ch06_matches(ch06_ct_mip_matches_ch02 ch02_ct_mip --ray max)
+vr_ch06_matches(ch06_ct_mip_matches_ch02 ch02_ct_mip --ray max --refine-peak off)
 # Its own: the MIP from the side and above, where most rays cross the skull twice and the walk
-# skips everything below the maximum so far.
+# skips everything below the maximum so far (without the peak refinement, so the same samples as
+# chapter 05's).
 vr_add_golden(ch06_ct_mip_side PROGRAM ch06_making_it_fast
-  ARGS --volume ${CRANIUM_PATH} --width 256 --height 256 --ray max --azimuth 60 --elevation 25
+  ARGS --volume ${CRANIUM_PATH} --width 256 --height 256 --ray max --azimuth 60 --elevation 25 --refine-peak off
+  REASON "default: deterministic CPU float arithmetic")
+# The default MIP, with the peak refined (docs/06, eq. 4): thin bright bone a little brighter and
+# more even than chapter 02's at the same step.
+vr_add_golden(ch06_ct_mip_refined PROGRAM ch06_making_it_fast
+  ARGS --volume ${CRANIUM_PATH} --width 256 --height 256 --ray max --step 1.5
   REASON "default: deterministic CPU float arithmetic")
