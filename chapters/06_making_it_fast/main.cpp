@@ -5,7 +5,8 @@
 //    (common/macro_cells.h); a ray walks them and leaves out, without reading them, the samples
 //    of cells that cannot change its pixel: for composite, where the transfer function is zero
 //    over the whole range; for MIP, where no value exceeds the maximum so far (docs/06, eq. 1-2);
-//    across boxes of such cells it leaps (eq. 3).  No sample moves, so the image is chapter
+//    across boxes of such cells it leaps (eq. 3); inside the cells it samples, chapter 04's test
+//    of each sample's voxel cell, as one bit per cell (eq. 5).  No sample moves, so the image is chapter
 //    04's bit for bit (chapter 05's with --jitter off, for MIP with --refine-peak off);
 //  * early ray termination, as in chapter 04; for MIP, once the maximum reaches white;
 //  * threads on tiles of 8 x 8 pixels instead of rows, for the cache;
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "camera.h"
+#include "cell_max.h"
 #include "cli.h"
 #include "frame_timer.h"
 #include "grey_window.h"
@@ -61,6 +63,7 @@ struct RayContext {
     const MacroCells* cells;       // value range per macro cell (common/macro_cells.h)
     const std::vector<std::uint8_t>& visible;   // per macro cell: the table shows some value in it
     const std::vector<std::uint8_t>* distance;  // per cell: cells to the nearest one to sample; or none
+    const VisibleCellBits* voxel_cells;         // per voxel cell: may a sample in it show? or none
     bool skip;                     // false: no cell is skipped (for comparison)
     GreyWindow window;             // --ray max: black and white
     bool refine_peak;              // --ray max: probe either side of the brightest sample (eq. 4)
@@ -69,17 +72,20 @@ struct RayContext {
 // ---- front-to-back compositing over the cells that can show (docs/06, eq. 1) --------------------
 // Chapter 04's samples at the same positions, numbered (MarchSamples, common/macro_cells.h).
 // march_skipping walks the macro cells along the ray and hands over only the samples of cells
-// whose value range the transfer function shows; the others would each add (0, 0, 0, 0).
+// whose value range the transfer function shows; the others would each add (0, 0, 0, 0).  Of
+// those, a sample whose eight voxels are all below the first visible value is not interpolated.
 // [quote:skipping_loop] chapter 04's loop, over the samples of the cells that can show
-template <class Sample>
-glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, Sample&& sample, int& samples) {
+template <class Sample, class CellOf>
+glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, Sample&& sample, CellOf&& cell_of, int& samples) {
     glm::vec4 in_front(0.0f);                   // nothing in front yet
     int read = 0;                               // samples read (a local: it stays in a register)
     const MarchSamples steps(ray, context.step_mm);   // march()'s samples, by number
     march_skipping(*context.cells, steps, [&](std::size_t cell) { return context.skip && !context.visible[cell]; },
                    [&](int k_begin, int k_end) {
         for (int k = k_begin; k < k_end; ++k) {
-            const float value = sample(steps.position(k));
+            const glm::vec3 p = steps.position(k);
+            if (context.voxel_cells && !context.voxel_cells->may_show(cell_of(p))) continue;   // its 8 voxels: invisible (eq. 5)
+            const float value = sample(p);
             ++read;
             if (value < context.table->invisible_below) continue;   // transparent: nothing to add (docs/03)
             const glm::vec4 sample_rgba = k < steps.steps.full_steps ? context.table->lookup(value)
@@ -201,9 +207,14 @@ int main(int argc, char** argv) {
         if (mip)
             for (std::size_t c = 0; c < cells.count(); ++c) sampled[c] = rounded_up(cells.value_max[c]) > window.lo;
         const std::vector<std::uint8_t> distance = empty_distance(cells, sampled);
+        // Inside the cells that are sampled, chapter 04's per-sample test of the voxel cell, as
+        // one bit per cell for this table (common/cell_max.h; docs/06, eq. 5).
+        const bool use_voxel_cells = !mip && settings.skip != "off";
+        const VisibleCellBits voxel_cells = use_voxel_cells ? VisibleCellBits(volume, table.invisible_below) : VisibleCellBits();
         const RayContext context{step_mm, &table,
                                  settings.ert_epsilon > 0.0f ? 1.0f - settings.ert_epsilon : INFINITY,
                                  &cells, visible, settings.skip == "leap" ? &distance : nullptr,
+                                 use_voxel_cells ? &voxel_cells : nullptr,
                                  settings.skip != "off", window, settings.refine_peak == "on"};
 
         // ---- the camera -----------------------------------------------------------------------
@@ -218,7 +229,7 @@ int main(int argc, char** argv) {
         Image image(common.width, common.height);
         std::vector<std::uint32_t> samples_per_pixel(image.rgba.size());
         std::vector<std::uint32_t> steps_per_pixel(image.rgba.size());   // what no termination would take
-        auto render_with = [&](auto&& sample) {
+        auto render_with = [&](auto&& sample, auto&& cell_of) {
             auto render_pixel = [&](int x, int y) {
                 const Ray world_ray = camera.ray_through_pixel(x, y);
                 const VoxelRay ray = voxel_ray(volume, world_ray);   // entry, direction, length
@@ -228,7 +239,7 @@ int main(int argc, char** argv) {
                     const float value = cast_max(context, ray, sample, samples);
                     if (ray.length_mm > 0.0f) pixel = glm::vec4(glm::vec3(window.grey(value)), 1.0f);   // has steps
                 } else if (ray.hit) {
-                    pixel = cast_ray(context, ray, sample, samples);
+                    pixel = cast_ray(context, ray, sample, cell_of, samples);
                 }
                 image.at(x, y) = pixel;
                 const std::size_t i = std::size_t(y) * std::size_t(common.width) + std::size_t(x);
@@ -246,10 +257,11 @@ int main(int argc, char** argv) {
         auto render = [&] {
             visit_voxels(volume, [&](const auto* voxels) {
                 const VoxelGrid grid(volume, voxels);
+                auto cell_of = [&](glm::vec3 p) { return grid.cell_index_in_box(p); };   // the voxel cell
                 if (settings.interpolation == "linear")
-                    render_with([&](glm::vec3 p) { return grid.linear_in_box(p); });
+                    render_with([&](glm::vec3 p) { return grid.linear_in_box(p); }, cell_of);
                 else
-                    render_with([&](glm::vec3 p) { return grid.nearest(p); });
+                    render_with([&](glm::vec3 p) { return grid.nearest(p); }, cell_of);
             });
         };
 

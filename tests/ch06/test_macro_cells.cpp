@@ -1,13 +1,15 @@
 // The macro-cell grid (common/macro_cells.h): min/max over each cell's footprint, the walk's
 // intervals join and every sample of chapter 04's grid lies in the footprint of the cell its t
 // falls in, skipping and leaping keep every pixel bit for bit, the empty distance is exact, and a
-// cell marked invisible really looks up zero everywhere in its footprint.
+// cell marked invisible really looks up zero everywhere in its footprint; and the per-sample voxel-cell
+// bits are chapter 04's test.
 #include <cstdint>
 #include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "cell_max.h"
 #include "macro_cells.h"
 #include "sampler.h"
 
@@ -285,4 +287,34 @@ TEST(MacroCells, CellsOfAirAreInvisible) {
     }
     EXPECT_GT(air, 100);
     EXPECT_GT(blobs, 0);
+}
+
+// The per-sample test inside the sampled cells (common/cell_max.h, VisibleCellBits; docs/06,
+// eq. 5): a cell's bit is set exactly when its largest voxel is at or above invisible_below, so
+// the bit says what chapter 04's float per cell says; and a cleared bit really means every sample
+// in the cell, trilinear at random positions, is below invisible_below (looks up zero).
+TEST(MacroCells, VoxelCellBitsAreChapter04sTest) {
+    const Volume v = random_volume({37, 29, 19}, {1.0, 1.0, 1.0}, 5u);
+    const TransferTable table(load_transfer_function("ct-bone"), 0.5f, v.value_min, v.value_max);
+    const VisibleCellBits bits(v, table.invisible_below);
+    const std::vector<float> largest = largest_voxel_per_cell(v);
+    const VoxelGrid grid(v, v.voxels<std::int16_t>());
+    int set = 0, cleared = 0;
+    for (int k = 0; k <= grid.last_cell.z; ++k)
+        for (int j = 0; j <= grid.last_cell.y; ++j)
+            for (int i = 0; i <= grid.last_cell.x; ++i) {
+                const std::ptrdiff_t cell = i + j * grid.stride_y + k * grid.stride_z;
+                ASSERT_EQ(bits.may_show(cell), !(largest[std::size_t(cell)] < table.invisible_below)) << "cell " << cell;
+                (bits.may_show(cell) ? set : cleared) += 1;
+            }
+    EXPECT_GT(set, 0);
+    EXPECT_GT(cleared, 100);
+    std::mt19937 rng(9u);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (int n = 0; n < 20000; ++n) {
+        const glm::vec3 p(u(rng) * float(v.dims.x - 1), u(rng) * float(v.dims.y - 1), u(rng) * float(v.dims.z - 1));
+        if (!bits.may_show(grid.cell_index_in_box(p))) {
+            EXPECT_LT(grid.linear_in_box(p), table.invisible_below) << "a cleared cell's sample would show";
+        }
+    }
 }
