@@ -15,21 +15,33 @@ inline int default_thread_count() { return int(std::max(1u, std::thread::hardwar
 template <class RowFunction>
 void parallel_rows(int height, int threads, RowFunction&& render_row) {
     threads = std::clamp(threads, 1, std::max(1, height));
-    std::atomic<int> next_row{0};
+    // The counter every thread writes, alone on its cache line (64 bytes), away from the data
+    // the threads read for every sample.
+    struct alignas(64) Counter { std::atomic<int> value{0}; };
+    Counter next_row;
     auto worker = [&] {
-        for (int y = next_row++; y < height; y = next_row++) render_row(y);
+        for (int y = next_row.value++; y < height; y = next_row.value++) render_row(y);
     };
+    if (threads == 1) {
+        worker();
+        return;
+    }
+    // With several threads the calling thread only waits.  Its stack holds what every worker
+    // reads for every sample (the callers' closures, the sampler); were it a worker too, its own
+    // locals, written for every sample, could share a cache line with them, and each write
+    // would make the others' next read a miss ("false sharing": measured up to 50% more CPU
+    // time per frame in chapter 06 on 2 threads, depending on where the stack happened to start).
     std::vector<std::thread> pool;
     pool.reserve(std::size_t(threads));
     // A thread that cannot start (a memory or process limit) is not an error: the threads
     // already running take its rows, and the image is the same (docs/hardening.md).
-    for (int i = 1; i < threads; ++i) {
+    for (int i = 0; i < threads; ++i) {
         try {
             pool.emplace_back(worker);
         } catch (const std::system_error&) {
             break;
         }
     }
-    worker();
+    if (pool.empty()) worker();   // none could start: this thread takes every row
     for (auto& t : pool) t.join();
 }
