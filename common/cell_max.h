@@ -19,8 +19,10 @@
 #include "sampler.h"
 #include "volume.h"
 
-inline std::vector<float> largest_voxel_per_cell(const Volume& volume) {
-    std::vector<float> cell_max(volume.voxel_count(), 0.0f);
+// Calls visit(cell, largest) for every cell a sample can be in (lower corners 0 .. last_cell, the
+// index VoxelGrid::cell_index_in_box gives), with the largest of its eight voxels.
+template <class Visit>
+void for_each_cell_largest_voxel(const Volume& volume, Visit&& visit) {
     visit_voxels(volume, [&](const auto* voxels) {
         const VoxelGrid grid(volume, voxels);
         const std::ptrdiff_t dx = grid.corner_offset.x, dy = grid.corner_offset.y, dz = grid.corner_offset.z;
@@ -29,10 +31,15 @@ inline std::vector<float> largest_voxel_per_cell(const Volume& volume) {
                 for (int i = 0; i <= grid.last_cell.x; ++i) {
                     const std::ptrdiff_t index = i + j * grid.stride_y + k * grid.stride_z;
                     const auto* c = voxels + index;
-                    cell_max[std::size_t(index)] = float(std::max(
-                        {c[0], c[dx], c[dy], c[dy + dx], c[dz], c[dz + dx], c[dz + dy], c[dz + dy + dx]}));
+                    visit(index, float(std::max({c[0], c[dx], c[dy], c[dy + dx], c[dz], c[dz + dx], c[dz + dy],
+                                                 c[dz + dy + dx]})));
                 }
     });
+}
+
+inline std::vector<float> largest_voxel_per_cell(const Volume& volume) {
+    std::vector<float> cell_max(volume.voxel_count(), 0.0f);
+    for_each_cell_largest_voxel(volume, [&](std::ptrdiff_t cell, float largest) { cell_max[std::size_t(cell)] = largest; });
     return cell_max;
 }
 
@@ -46,25 +53,15 @@ inline float interpolation_slack(const Volume& volume) {
 // The same test for one transfer function, as one bit per cell: may a sample in the cell be
 // visible, that is, is its largest voxel at or above the table's invisible_below (chapter 04's
 // test, docs/04 eq. 6)?  A bit instead of a float: 0.9 MB for the CT instead of 28 MB, small
-// enough to stay in the cache beside the voxels (docs/06, "Voxel cells inside the macro cells").
+// enough to stay in the cache beside the voxels (docs/06, eq. 5).
 // Cells on the far faces (index dims - 1 on some axis) are never a sample's cell and stay 0.
 struct VisibleCellBits {
     std::vector<std::uint64_t> words;
 
     VisibleCellBits() = default;
     VisibleCellBits(const Volume& volume, float invisible_below) : words((volume.voxel_count() + 63) / 64, 0) {
-        visit_voxels(volume, [&](const auto* voxels) {
-            const VoxelGrid grid(volume, voxels);
-            const std::ptrdiff_t dx = grid.corner_offset.x, dy = grid.corner_offset.y, dz = grid.corner_offset.z;
-            for (int k = 0; k <= grid.last_cell.z; ++k)
-                for (int j = 0; j <= grid.last_cell.y; ++j)
-                    for (int i = 0; i <= grid.last_cell.x; ++i) {
-                        const std::ptrdiff_t index = i + j * grid.stride_y + k * grid.stride_z;
-                        const auto* c = voxels + index;
-                        const float largest = float(std::max(
-                            {c[0], c[dx], c[dy], c[dy + dx], c[dz], c[dz + dx], c[dz + dy], c[dz + dy + dx]}));
-                        if (!(largest < invisible_below)) words[std::size_t(index) >> 6] |= std::uint64_t(1) << (index & 63);
-                    }
+        for_each_cell_largest_voxel(volume, [&](std::ptrdiff_t cell, float largest) {
+            if (!(largest < invisible_below)) words[std::size_t(cell) >> 6] |= std::uint64_t(1) << (cell & 63);
         });
     }
 
