@@ -30,6 +30,7 @@
 #include "preintegration.h"
 #include "ray_box.h"
 #include "ray_march.h"
+#include "ring_energy.h"
 #include "sampler.h"
 #include "shading.h"
 #include "transfer_function.h"
@@ -579,25 +580,12 @@ TEST_F(Ch07, NaiveJitterAndShadingFailTheBound) {
 // the distance from the image centre: concentric rings.  Averaged over each one-pixel annulus
 // about the centre the rings survive and noise cancels; RMS over the annuli, weighted by pixels.
 double ring_energy(const Image& image, const Image& reference) {
-    const int side = image.width;
-    std::vector<double> annulus_sum(std::size_t(side), 0.0);
-    std::vector<int> annulus_pixels(std::size_t(side), 0);
-    for (int y = 0; y < side; ++y)
-        for (int x = 0; x < side; ++x) {
-            if (!(reference.at(x, y).a > 0.0f)) continue;   // through the shell only
-            const int annulus = int(std::hypot(x + 0.5 - 0.5 * side, y + 0.5 - 0.5 * side));
-            annulus_sum[std::size_t(annulus)] += double(image.at(x, y).a - reference.at(x, y).a);
-            ++annulus_pixels[std::size_t(annulus)];
-        }
-    double weighted = 0.0;
-    int pixels = 0;
-    for (int a = 0; a < side; ++a) {
-        if (annulus_pixels[std::size_t(a)] == 0) continue;
-        const double mean = annulus_sum[std::size_t(a)] / annulus_pixels[std::size_t(a)];
-        weighted += annulus_pixels[std::size_t(a)] * mean * mean;
-        pixels += annulus_pixels[std::size_t(a)];
-    }
-    return pixels ? std::sqrt(weighted / pixels) : INFINITY;
+    RingEnergy rings(image.width);
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x)
+            if (reference.at(x, y).a > 0.0f)   // through the shell only
+                rings.add(x, y, double(image.at(x, y).a - reference.at(x, y).a));
+    return rings.value();
 }
 
 TEST_F(Ch07, JitterTurnsWoodGrainIntoNoise) {

@@ -9,6 +9,7 @@
 #include "phantoms.h"
 #include "preintegration.h"
 #include "ray_march.h"
+#include "ring_energy.h"
 #include "sampler.h"
 #include "stability_cases.h"
 #include "transfer_function.h"
@@ -72,8 +73,7 @@ double wood_grain_ring_energy(bool fix) {
         const double miss2 = glm::dot(to_centre, to_centre) - along * along;
         return miss2 < r * r ? 2.0 * std::sqrt(r * r - miss2) : 0.0;
     };
-    std::vector<double> annulus_sum(side, 0.0);
-    std::vector<int> annulus_pixels(side, 0);
+    RingEnergy rings{side};
     for (int y = 0; y < side; ++y)
         for (int x = 0; x < side; ++x) {
             const Ray ray = camera.ray_through_pixel(x, y);
@@ -87,19 +87,9 @@ double wood_grain_ring_energy(bool fix) {
                 return true;
             });
             const double error = (1.0 - transmittance) - (1.0 - std::exp(-tau * shell_mm));
-            const int annulus = int(std::hypot(x + 0.5 - 0.5 * side, y + 0.5 - 0.5 * side));
-            annulus_sum[std::size_t(annulus)] += error;
-            ++annulus_pixels[std::size_t(annulus)];
+            rings.add(x, y, error);
         }
-    double weighted = 0.0;
-    int pixels = 0;
-    for (int a = 0; a < side; ++a) {
-        if (annulus_pixels[std::size_t(a)] == 0) continue;
-        const double mean = annulus_sum[std::size_t(a)] / annulus_pixels[std::size_t(a)];
-        weighted += annulus_pixels[std::size_t(a)] * mean * mean;
-        pixels += annulus_pixels[std::size_t(a)];
-    }
-    return std::sqrt(weighted / pixels);
+    return rings.value();
 }
 
 // ---- a sharp transfer function at a big step --------------------------------------------------------
