@@ -29,6 +29,20 @@ struct Camera {
         const double sy = (1.0 - 2.0 * (y + 0.5) / height) * tan_half_fov;
         return {eye_mm, glm::normalize(forward + sx * right + sy * up)};
     }
+
+    // The inverse: where in the image a point p in front of the eye appears, in pixels, so that
+    // ray_through_pixel(x, y) passes through p when p lands on (x, y) (pixel centres at whole
+    // numbers).  `in_front` is false for p at or behind the eye's plane, which has no image.
+    struct ImagePoint { double x, y; bool in_front; };
+    ImagePoint pixel_of(glm::dvec3 p_mm) const {
+        const glm::dvec3 q = p_mm - eye_mm;
+        const double z = glm::dot(q, forward);
+        if (!(z > 0.0)) return {0.0, 0.0, false};
+        const double aspect = double(width) / double(height);
+        const double sx = glm::dot(q, right) / z, sy = glm::dot(q, up) / z;
+        return {(sx / (tan_half_fov * aspect) + 1.0) * 0.5 * width - 0.5,
+                (1.0 - sy / tan_half_fov) * 0.5 * height - 0.5, true};
+    }
 };
 
 Camera orbit_camera(glm::dvec3 bounds_min_mm, glm::dvec3 bounds_max_mm, double azimuth_deg,

@@ -116,8 +116,8 @@ inline int ceil_clamped(float x, int hi) {
 // Step 3, the DDA, set up once per ray (the reciprocals, so that restarting after a leap costs
 // no division): walk(t_start, visit) calls visit(cell, index, t_enter_mm, t_exit_mm) for each
 // cell the ray crosses from t = t_start on (its coordinates and its index in value_min /
-// value_max), front to back, the intervals joining without gaps up to ray.length_mm.  visit
-// returns false to stop.
+// value_max), front to back, the intervals joining without gaps up to t_stop (the ray's end, or
+// sooner: common/ray_bounds.h).  visit returns false to stop.
 struct CellWalk {
     const MacroCells& cells;
     const VoxelRay& ray;
@@ -125,9 +125,11 @@ struct CellWalk {
     glm::vec3 per_direction;       // 1 / direction_voxel per axis (infinite where it is 0)
     glm::ivec3 step;               // +1, -1 or 0 per axis
     glm::vec3 t_delta;             // t across one cell per axis
+    float t_stop;                  // where the walk ends, <= ray.length_mm
 
-    CellWalk(const MacroCells& grid, const VoxelRay& r)
-        : cells(grid), ray(r), side(float(grid.cell_voxels)), per_side(1.0f / float(grid.cell_voxels)) {
+    CellWalk(const MacroCells& grid, const VoxelRay& r, float t_stop_mm = INFINITY)
+        : cells(grid), ray(r), side(float(grid.cell_voxels)), per_side(1.0f / float(grid.cell_voxels)),
+          t_stop(std::min(t_stop_mm, r.length_mm)) {
         for (int axis = 0; axis < 3; ++axis) {
             const float d = ray.direction_voxel[axis];
             per_direction[axis] = d != 0.0f ? 1.0f / d : INFINITY;   // parallel: no face is ever crossed
@@ -150,9 +152,9 @@ struct CellWalk {
         for (;;) {
             const int axis = t_next.x <= t_next.y ? (t_next.x <= t_next.z ? 0 : 2)
                                                   : (t_next.y <= t_next.z ? 1 : 2);
-            const float t_exit = std::min(std::max(t_next[axis], t_enter), ray.length_mm);
+            const float t_exit = std::min(std::max(t_next[axis], t_enter), t_stop);
             if (!visit(c, cells.index(c), t_enter, t_exit)) return;
-            if (t_exit >= ray.length_mm) return;
+            if (t_exit >= t_stop) return;
             c[axis] += step[axis];
             t_next[axis] += t_delta[axis];
             if (c[axis] < 0 || c[axis] >= cells.dims[axis]) {   // rounding: out before t = length
@@ -228,10 +230,12 @@ constexpr int kLeapDistance = 4;
 // march() with skipping.  For each cell of the walk, skip_cell(cell index) says whether its
 // samples may be left out; take(k_begin, k_end) takes samples k_begin .. k_end - 1 in order and
 // returns false to stop the ray (early termination).  With `distance` (step 4, made from cells
-// that skip_cell always skips) the walk also leaps across empty boxes.
+// that skip_cell always skips) the walk also leaps across empty boxes.  The walk covers only
+// t_begin .. t_end: every cell outside must be one skip_cell skips (common/ray_bounds.h).
 template <class SkipCell, class Take>
 inline void march_skipping(const MacroCells& cells, const MarchSamples& samples, SkipCell&& skip_cell, Take&& take,
-                           const std::vector<std::uint8_t>* distance = nullptr) {
+                           const std::vector<std::uint8_t>* distance = nullptr, float t_begin = 0.0f,
+                           float t_end = INFINITY) {
     const VoxelRay& ray = samples.ray;
     const int full = samples.steps.full_steps, count = samples.count;
     const float steps_per_mm = 1.0f / samples.step_mm;
@@ -241,8 +245,10 @@ inline void march_skipping(const MacroCells& cells, const MarchSamples& samples,
         return n == full && count > full && samples.t_residual < t ? count : n;
     };
     const float side = float(cells.cell_voxels);
-    const CellWalk walk(cells, ray);
-    int k = 0;                                    // the next sample not yet taken or skipped
+    const CellWalk walk(cells, ray, t_end);
+    t_begin = std::max(t_begin, 0.0f);
+    if (t_begin >= walk.t_stop) return;           // nothing to sample on this ray
+    int k = count_before(t_begin);                // the next sample not yet taken or skipped
     // Skipped cells do not move k one by one: k catches up once, at the next cell taken, to the
     // last skipped cell's exit (the count is the same; a run of skipped cells costs no counting).
     float t_skipped_to = -1.0f;                   // < 0: k is up to date
@@ -251,14 +257,14 @@ inline void march_skipping(const MacroCells& cells, const MarchSamples& samples,
         t_skipped_to = -1.0f;
     };
     bool go = true;
-    float t_start = 0.0f;
+    float t_start = t_begin;
     // [quote:march_skipping] the walk: leap across empty boxes, skip invisible cells, take the rest
     for (bool leaped = true; leaped && go;) {
         leaped = false;
         walk.walk(t_start, [&](glm::ivec3 c, std::size_t cell, float, float t_exit) {
             if (distance && (*distance)[cell] >= kLeapDistance) {   // leap across the empty box around c
                 const int r = (*distance)[cell] - 1;
-                float t_leave = ray.length_mm;    // where the ray leaves the box of cells c +- r
+                float t_leave = walk.t_stop;      // where the ray leaves the box of cells c +- r
                 for (int axis = 0; axis < 3; ++axis)
                     if (walk.step[axis] != 0) {
                         const int face = walk.step[axis] > 0 ? std::min(c[axis] + r + 1, cells.dims[axis])
@@ -269,7 +275,7 @@ inline void march_skipping(const MacroCells& cells, const MarchSamples& samples,
                     k = std::max(k, count_before(t_leave));
                     t_skipped_to = -1.0f;         // k is past every cell skipped before
                     t_start = t_leave;
-                    leaped = t_leave < ray.length_mm;
+                    leaped = t_leave < walk.t_stop;
                     return false;                 // restart the walk where the ray leaves the box
                 }
             }
@@ -285,6 +291,6 @@ inline void march_skipping(const MacroCells& cells, const MarchSamples& samples,
         });
     }
     catch_up();
-    if (go && k < count) take(k, count);
+    if (go && k < count && walk.t_stop >= ray.length_mm) take(k, count);   // rounding: any left at the end
     // [/quote:march_skipping]
 }

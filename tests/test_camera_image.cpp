@@ -35,6 +35,21 @@ TEST(Camera, PixelRaysSpanTheFieldOfView) {
     EXPECT_NEAR(glm::length(top.direction), 1.0, 1e-12);
 }
 
+TEST(Camera, PixelOfIsTheInverseOfRayThroughPixel) {
+    const Camera camera = orbit_camera({0, 0, 0}, {240, 240, 160}, 54.6, 34.6, 30.0, 64, 48);
+    for (int y = 0; y < 48; y += 7)
+        for (int x = 0; x < 64; x += 5)
+            for (double t : {10.0, 300.0, 2000.0}) {
+                const Ray ray = camera.ray_through_pixel(x, y);
+                const Camera::ImagePoint q = camera.pixel_of(ray.origin + t * ray.direction);
+                ASSERT_TRUE(q.in_front);
+                EXPECT_NEAR(q.x, x, 1e-9);
+                EXPECT_NEAR(q.y, y, 1e-9);
+            }
+    EXPECT_FALSE(camera.pixel_of(camera.eye_mm - camera.forward).in_front);   // behind the eye
+    EXPECT_FALSE(camera.pixel_of(camera.eye_mm + camera.right).in_front);     // in its plane
+}
+
 TEST(Image, PngAndExrRoundTripWithoutTemporaryFiles) {
     const auto dir = std::filesystem::temp_directory_path() / ("vr_image_test_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);

@@ -6,8 +6,10 @@
 //    of cells that cannot change its pixel: for composite, where the transfer function is zero
 //    over the whole range; for MIP, where no value exceeds the maximum so far (docs/06, eq. 1-2);
 //    across boxes of such cells it leaps (eq. 3); inside the cells it samples, chapter 04's test
-//    of each sample's voxel cell, as one bit per cell (eq. 5).  No sample moves, so the image is chapter
-//    04's bit for bit (chapter 05's with --jitter off, for MIP with --refine-peak off);
+//    of each sample's voxel cell, as one bit per cell (eq. 5); and each ray starts and stops where
+//    it can first and last meet a cell to sample, from the cells' boxes drawn into the image
+//    (common/ray_bounds.h, eq. 6).  No sample moves, so the image is chapter 04's bit for bit
+//    (chapter 05's with --jitter off, for MIP with --refine-peak off);
 //  * early ray termination, as in chapter 04; for MIP, once the maximum reaches white;
 //  * threads on tiles of 8 x 8 pixels instead of rows, for the cache;
 //  * and one thing for accuracy, bought cheaply: MIP's peak refined by two more samples a quarter
@@ -27,6 +29,7 @@
 #include "image.h"
 #include "macro_cells.h"
 #include "parallel_rows.h"
+#include "ray_bounds.h"
 #include "ray_march.h"
 #include "sampler.h"
 #include "transfer_function.h"
@@ -41,6 +44,7 @@ struct Settings {
     bool opacity_correction = true;        // --no-opacity-correction: alpha_tf for every step
     float ert_epsilon = 1.0f / 512.0f;     // stop at A' >= 1 - epsilon; 0: never (docs/04, eq. 5)
     std::string skip = "leap";             // leap: cells, and leaps across empty boxes | cells | off
+    std::string ray_bounds = "on";         // on: each ray only between its first and last cell to sample (eq. 6)
     int cell_voxels = 4;                   // macro cell side, voxels (docs/06, "Cell size")
     std::string tiles = "on";              // on: threads take 8 x 8 tiles | off: rows, as chapter 04
     int tile_pixels = 8;                   // tile side, pixels
@@ -71,12 +75,17 @@ struct RayContext {
 
 // ---- front-to-back compositing over the cells that can show (docs/06, eq. 1) --------------------
 // Chapter 04's samples at the same positions, numbered (MarchSamples, common/macro_cells.h).
-// march_skipping walks the macro cells along the ray and hands over only the samples of cells
-// whose value range the transfer function shows; the others would each add (0, 0, 0, 0).  Of
-// those, a sample whose eight voxels are all below the first visible value is not interpolated.
+// march_skipping walks the macro cells along the ray, over [range.t_begin, range.t_end] (eq. 6),
+// and hands over only the samples of cells whose value range the transfer function shows; the
+// others would each add (0, 0, 0, 0).  Of those, a sample whose eight voxels are all below the
+// first visible value is not interpolated.
+// [[gnu::flatten]] inlines everything the loop calls (the interpolation, the table lookup): without
+// it GCC calls them and saves and restores registers around every sample (measured: 0.87 of the
+// time with it).  Inlining does not change the arithmetic, so the image stays the same.
 // [quote:skipping_loop] chapter 04's loop, over the samples of the cells that can show
 template <class Sample, class CellOf>
-glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, Sample&& sample, CellOf&& cell_of, int& samples) {
+[[gnu::flatten]] glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, WalkRange range, Sample&& sample,
+                                    CellOf&& cell_of, int& samples) {
     glm::vec4 in_front(0.0f);                   // nothing in front yet
     int read = 0;                               // samples read (a local: it stays in a register)
     const MarchSamples steps(ray, context.step_mm);   // march()'s samples, by number
@@ -94,7 +103,7 @@ glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, Sample&& samp
             if (!(in_front.a < context.opaque_alpha)) return false;   // early ray termination (docs/04, eq. 5)
         }
         return true;
-    }, context.distance);
+    }, context.distance, range.t_begin, range.t_end);
     samples = read;
     return in_front;
 }
@@ -105,7 +114,7 @@ glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, Sample&& samp
 // is no more than the maximum so far, or than the window's black, cannot change it; once the
 // maximum reaches the window's white, nothing can.
 template <class Sample>
-float cast_max(const RayContext& context, const VoxelRay& ray, Sample&& sample, int& samples) {
+[[gnu::flatten]] float cast_max(const RayContext& context, const VoxelRay& ray, WalkRange range, Sample&& sample, int& samples) {
     float max_value = -INFINITY;
     int k_max = -1;                             // the first sample that reached max_value
     int read = 0;                               // samples read
@@ -119,7 +128,7 @@ float cast_max(const RayContext& context, const VoxelRay& ray, Sample&& sample, 
             if (value > max_value) { max_value = value; k_max = k; }
         }
         return !(context.skip && max_value >= context.window.hi);   // white: the pixel is final
-    }, context.distance);
+    }, context.distance, range.t_begin, range.t_end);
     // [quote:refine_peak] the peak between two samples (docs/06, eq. 4)
     // The ray's true maximum lies up to half a step from its brightest sample.  Two more samples, a
     // quarter step before and after it, put one sample within an eighth of a step of the peak.
@@ -175,6 +184,10 @@ int main(int argc, char** argv) {
     app.add_option("--skip", settings.skip, "empty-space skipping (the image is the same): leap: cells, and "
                    "leaps across boxes of empty cells; cells: cell by cell; off: every sample")
         ->check(CLI::IsMember({"leap", "cells", "off"}))->capture_default_str();
+    app.add_option("--ray-bounds", settings.ray_bounds, "on: each ray starts and stops where it can first and "
+                   "last meet a cell to sample, from the cells' boxes drawn into the image (eq. 6; the image "
+                   "is the same); off: every ray walks from where it enters the volume (not with --skip off)")
+        ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
     app.add_option("--cell", settings.cell_voxels, "macro cell side, voxels")->check(CLI::Range(1, 256))->capture_default_str();
     app.add_option("--tiles", settings.tiles, "on: threads take tiles of 8 x 8 pixels; off: rows (chapter 04)")
         ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
@@ -211,6 +224,10 @@ int main(int argc, char** argv) {
         // one bit per cell for this table (common/cell_max.h; docs/06, eq. 5).
         const bool use_voxel_cells = !mip && settings.skip != "off";
         const VisibleCellBits voxel_cells = use_voxel_cells ? VisibleCellBits(volume, table.invisible_below) : VisibleCellBits();
+        // The border of the sampled cells, whose boxes each frame draws into the image (eq. 6).
+        // Only where cells are skipped: the bounds say where skipped cells are.
+        const bool use_ray_bounds = settings.ray_bounds == "on" && settings.skip != "off";
+        const std::vector<std::uint32_t> border = use_ray_bounds ? border_cells(cells, sampled) : std::vector<std::uint32_t>();
         const RayContext context{step_mm, &table,
                                  settings.ert_epsilon > 0.0f ? 1.0f - settings.ert_epsilon : INFINITY,
                                  &cells, visible, settings.skip == "leap" ? &distance : nullptr,
@@ -227,25 +244,29 @@ int main(int argc, char** argv) {
         // The loop is compiled once per voxel type and reconstruction (visit_voxels), so the
         // per-sample code has no switch and no virtual call.
         Image image(common.width, common.height);
+        RayBounds bounds;                                        // per pixel: where to walk (eq. 6)
         std::vector<std::uint32_t> samples_per_pixel(image.rgba.size());
-        std::vector<std::uint32_t> steps_per_pixel(image.rgba.size());   // what no termination would take
         auto render_with = [&](auto&& sample, auto&& cell_of) {
             auto render_pixel = [&](int x, int y) {
+                const std::size_t i = std::size_t(y) * std::size_t(common.width) + std::size_t(x);
+                if (use_ray_bounds && !mip && bounds.misses(x, y)) {   // no cell to sample on this ray: background
+                    image.at(x, y) = glm::vec4(0.0f);
+                    samples_per_pixel[i] = 0;
+                    return;
+                }
                 const Ray world_ray = camera.ray_through_pixel(x, y);
                 const VoxelRay ray = voxel_ray(volume, world_ray);   // entry, direction, length
+                const WalkRange range = use_ray_bounds ? bounds.walk_range(x, y, ray.t_near_mm) : WalkRange{};
                 glm::vec4 pixel(0.0f);                               // background: black
                 int samples = 0;
                 if (ray.hit && mip) {
-                    const float value = cast_max(context, ray, sample, samples);
+                    const float value = cast_max(context, ray, range, sample, samples);
                     if (ray.length_mm > 0.0f) pixel = glm::vec4(glm::vec3(window.grey(value)), 1.0f);   // has steps
                 } else if (ray.hit) {
-                    pixel = cast_ray(context, ray, sample, cell_of, samples);
+                    pixel = cast_ray(context, ray, range, sample, cell_of, samples);
                 }
                 image.at(x, y) = pixel;
-                const std::size_t i = std::size_t(y) * std::size_t(common.width) + std::size_t(x);
                 samples_per_pixel[i] = std::uint32_t(samples);
-                const RaySteps steps = ray_steps(ray.hit ? ray.length_mm : 0.0f, step_mm);   // full ones and the residual
-                steps_per_pixel[i] = std::uint32_t(steps.full_steps) + (steps.residual_mm > 0.0f ? 1u : 0u);
             };
             if (settings.tiles == "on")
                 parallel_tiles(common.width, common.height, settings.tile_pixels, threads, render_pixel);
@@ -255,6 +276,7 @@ int main(int argc, char** argv) {
                 });
         };
         auto render = [&] {
+            if (use_ray_bounds) draw_ray_bounds(camera, volume, cells, border, threads, bounds);   // eq. 6, per frame
             visit_voxels(volume, [&](const auto* voxels) {
                 const VoxelGrid grid(volume, voxels);
                 auto cell_of = [&](glm::vec3 p) { return grid.cell_index_in_box(p); };   // the voxel cell
@@ -270,9 +292,14 @@ int main(int argc, char** argv) {
         if (common.frames > 0) stats = time_frames(common.frames, render);
         else render();
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        std::uint64_t samples = 0, samples_without_ert = 0;
+        std::uint64_t samples = 0, samples_without_ert = 0;   // and what chapter 04's march would visit
         for (std::uint32_t s : samples_per_pixel) samples += s;
-        for (std::uint32_t s : steps_per_pixel) samples_without_ert += s;
+        for (int y = 0; y < common.height; ++y)
+            for (int x = 0; x < common.width; ++x) {
+                const VoxelRay ray = voxel_ray(volume, camera.ray_through_pixel(x, y));
+                const RaySteps steps = ray_steps(ray.hit ? ray.length_mm : 0.0f, step_mm);   // full ones and the residual
+                samples_without_ert += std::uint64_t(steps.full_steps) + (steps.residual_mm > 0.0f ? 1u : 0u);
+            }
         const double ert_speedup = samples > 0 ? double(samples_without_ert) / double(samples) : 1.0;
 
         // ---- write the image ------------------------------------------------------------------

@@ -12,3 +12,4 @@ add_dependencies(test_ch06_program ch06_making_it_fast ch05_making_it_right ch04
 # because it shares their ground truth.
 add_executable(sweep_tool ${PROJECT_SOURCE_DIR}/bench/sweep_tool.cpp)
 target_link_libraries(sweep_tool PRIVATE test_support common)
+vr_add_gtest(test_ch06_ray_bounds LABEL unit SOURCES test_ray_bounds.cpp)

@@ -2,7 +2,8 @@
 // --jitter off for MIP) bit for bit, whatever it skips, however its threads share the pixels:
 //  * composite against chapter 04 and MIP (--refine-peak off) against chapter 05, on phantoms and the CT, over
 //    steps, reconstructions, views (a grazing one and one from inside the box) and cell sizes;
-//  * the same for --skip leap, cells and off, --tiles on and off, 1 and 2 threads;
+//  * the same for --skip leap, cells and off, --tiles on and off, 1 and 2 threads, and with and
+//    without the ray bounds (--ray-bounds), which also leave the samples interpolated the same;
 //  * early termination stays within its bound, eps times the brightest colour;
 //  * refining MIP's peak brings it closer to the converged image and never darkens a pixel;
 //  * skipping really leaves samples out (the "samples" count), and bad options write no image.
@@ -111,6 +112,27 @@ TEST(Chapter06, SkippingTilesAndThreadsNeverChangeThePixels) {
                                                                   "--tiles", tiles, "--threads", threads}), "variant")))
                         << ray << " --skip " << skip << " --tiles " << tiles << " --threads " << threads;
     }
+}
+
+// The ray bounds (eq. 6) only leave out samples the walk would skip: with and without them the
+// image is the same, and so is the count of samples interpolated, on every scene (a grazing view,
+// the eye inside the box) and for both ray functions.
+TEST(Chapter06, RayBoundsNeverChangeThePixels) {
+    auto samples_of = [](const std::string& output) {
+        const std::size_t at = output.find("\"samples\": ");
+        return at == std::string::npos ? -1.0 : std::stod(output.substr(at + 11));
+    };
+    // (--skip cells with the bounds is compared with --skip off, which has none, above.)
+    for (const auto& scene : scenes())
+        for (const std::string ray : {"composite", "max"}) {
+            std::string output_off, output_on;
+            const auto args = with(scene, {"--ray", ray, "--frames", "1"});
+            const Image off = render_exr(kProgram, with(args, {"--ray-bounds", "off"}), "bounds_off", &output_off);
+            const Image on = render_exr(kProgram, with(args, {"--ray-bounds", "on"}), "bounds_on", &output_on);
+            EXPECT_TRUE(same_pixels(off, on)) << scene[1] << " " << ray;
+            EXPECT_EQ(samples_of(output_off), samples_of(output_on)) << scene[1] << " " << ray;
+            EXPECT_GT(samples_of(output_on), 0.0) << scene[1] << " " << ray;
+        }
 }
 
 TEST(Chapter06, EarlyTerminationStaysWithinItsBound) {
