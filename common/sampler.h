@@ -61,28 +61,26 @@ struct VoxelGrid {
         return c0 + fz * (c1 - c0);
     }
 
-    // The cell linear_in_box(p) and nearest(p) read from, as the index of its lower corner
-    // floor(p) (same rules as linear_in_box): nearest picks one of this cell's eight corners.
-    std::ptrdiff_t cell_index_in_box(glm::vec3 p) const {
-        const int i = std::min(int(p.x), last_cell.x);
-        const int j = std::min(int(p.y), last_cell.y);
-        const int k = std::min(int(p.z), last_cell.z);
-        return i + j * stride_y + k * stride_z;
-    }
-
     // Trilinear for the positions march() produces (common/ray_march.h): inside the box up to
     // rounding (about 1e-4 voxel), so the clamp is left out.  Any p > -1 is still read safely:
     // int() truncates towards zero, so a p just below 0 gives cell 0, and min() keeps the far
     // corner inside; the weights then extrapolate by the rounding, harmlessly.  The per-sample
-    // code of chapters 02-04; same arithmetic as linear() everywhere inside the box.
+    // code of chapters 02-04; same arithmetic as linear() everywhere inside the box.  In two
+    // parts, the cell and the blend, for a caller that needs the cell first (chapter 06 tests
+    // its bit, docs/06 eq. 5): the cell is its lower corner floor(p), kept one below the last
+    // centre, and that corner's index i + nx (j + ny k); nearest(p) picks one of its corners.
+    struct Cell { int i, j, k; std::ptrdiff_t index; };
     // [quote:trilinear] trilinear interpolation: the cell, the weights, seven lerps
-    float linear_in_box(glm::vec3 p) const {
+    Cell cell_in_box(glm::vec3 p) const {
         const int i = std::min(int(p.x), last_cell.x);
         const int j = std::min(int(p.y), last_cell.y);
         const int k = std::min(int(p.z), last_cell.z);
-        const float fx = p.x - float(i), fy = p.y - float(j), fz = p.z - float(k);
+        return {i, j, k, i + j * stride_y + k * stride_z};
+    }
+    float linear_in_cell(glm::vec3 p, Cell cell) const {
+        const float fx = p.x - float(cell.i), fy = p.y - float(cell.j), fz = p.z - float(cell.k);
         const std::ptrdiff_t dx = corner_offset.x, dy = corner_offset.y, dz = corner_offset.z;
-        const T* c = voxels + i + j * stride_y + k * stride_z;
+        const T* c = voxels + cell.index;
         const float c00 = float(c[0]) + fx * (float(c[dx]) - float(c[0]));
         const float c10 = float(c[dy]) + fx * (float(c[dy + dx]) - float(c[dy]));
         const float c01 = float(c[dz]) + fx * (float(c[dz + dx]) - float(c[dz]));
@@ -91,7 +89,9 @@ struct VoxelGrid {
         const float c1 = c01 + fy * (c11 - c01);
         return c0 + fz * (c1 - c0);
     }
+    float linear_in_box(glm::vec3 p) const { return linear_in_cell(p, cell_in_box(p)); }
     // [/quote:trilinear]
+    std::ptrdiff_t cell_index_in_box(glm::vec3 p) const { return cell_in_box(p).index; }
 
     float sample(glm::vec3 p, Interpolation interpolation) const {
         return interpolation == Interpolation::linear ? linear(p) : nearest(p);

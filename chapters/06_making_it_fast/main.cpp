@@ -93,8 +93,9 @@ template <class Sample, class CellOf>
                    [&](int k_begin, int k_end) {
         for (int k = k_begin; k < k_end; ++k) {
             const glm::vec3 p = steps.position(k);
-            if (context.voxel_cells && !context.voxel_cells->may_show(cell_of(p))) continue;   // its 8 voxels: invisible (eq. 5)
-            const float value = sample(p);
+            const auto cell = cell_of(p);                                  // its voxel cell, found once
+            if (context.voxel_cells && !context.voxel_cells->may_show(cell.index)) continue;   // its 8 voxels: invisible (eq. 5)
+            const float value = sample(p, cell);
             ++read;
             if (value < context.table->invisible_below) continue;   // transparent: nothing to add (docs/03)
             const glm::vec4 sample_rgba = k < steps.steps.full_steps ? context.table->lookup(value)
@@ -260,7 +261,8 @@ int main(int argc, char** argv) {
                 glm::vec4 pixel(0.0f);                               // background: black
                 int samples = 0;
                 if (ray.hit && mip) {
-                    const float value = cast_max(context, ray, range, sample, samples);
+                    auto sample_at = [&](glm::vec3 p) { return sample(p, cell_of(p)); };
+                    const float value = cast_max(context, ray, range, sample_at, samples);
                     if (ray.length_mm > 0.0f) pixel = glm::vec4(glm::vec3(window.grey(value)), 1.0f);   // has steps
                 } else if (ray.hit) {
                     pixel = cast_ray(context, ray, range, sample, cell_of, samples);
@@ -279,11 +281,11 @@ int main(int argc, char** argv) {
             if (use_ray_bounds) draw_ray_bounds(camera, volume, cells, border, threads, bounds);   // eq. 6, per frame
             visit_voxels(volume, [&](const auto* voxels) {
                 const VoxelGrid grid(volume, voxels);
-                auto cell_of = [&](glm::vec3 p) { return grid.cell_index_in_box(p); };   // the voxel cell
+                auto cell_of = [&](glm::vec3 p) { return grid.cell_in_box(p); };   // the voxel cell
                 if (settings.interpolation == "linear")
-                    render_with([&](glm::vec3 p) { return grid.linear_in_box(p); }, cell_of);
+                    render_with([&](glm::vec3 p, auto cell) { return grid.linear_in_cell(p, cell); }, cell_of);
                 else
-                    render_with([&](glm::vec3 p) { return grid.nearest(p); }, cell_of);
+                    render_with([&](glm::vec3 p, auto) { return grid.nearest(p); }, cell_of);
             });
         };
 
