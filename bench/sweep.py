@@ -231,13 +231,15 @@ def speedup_sweep(sweep):
             ("+ early termination (ch04 --no-skip)", "04_front_to_back", ["--no-skip"]),
             ("+ voxel-cell skipping (ch04)", "04_front_to_back", []),
             ("macro cells instead (ch06 --skip cells)", "06_making_it_fast", ["--skip", "cells"]),
-            ("+ leaping (ch06)", "06_making_it_fast", []),
+            ("+ leaping (ch06 --ray-bounds off)", "06_making_it_fast", ["--ray-bounds", "off"]),
+            ("+ ray bounds (ch06)", "06_making_it_fast", []),
         ],
         "max": [
             ("every sample (ch05 --jitter off)", "05_making_it_right", ["--ray", "max", "--jitter", "off"]),
             ("voxel-cell skipping (ch02)", "02_sampling", ["--ray", "max"]),
             ("macro cells (ch06 --skip cells)", "06_making_it_fast", ["--ray", "max", "--skip", "cells", "--refine-peak", "off"]),
-            ("+ leaping (ch06)", "06_making_it_fast", ["--ray", "max", "--refine-peak", "off"]),
+            ("+ leaping (ch06 --ray-bounds off)", "06_making_it_fast", ["--ray", "max", "--refine-peak", "off", "--ray-bounds", "off"]),
+            ("+ ray bounds (ch06)", "06_making_it_fast", ["--ray", "max", "--refine-peak", "off"]),
         ],
     }
     for ray, steps in runs.items():

@@ -39,10 +39,10 @@
 #include "parallel_rows.h"
 #include "volume.h"
 
-// Step 4: the sampled cells on the border of the sampled region (indices into the cell grid).
-inline std::vector<std::uint32_t> border_cells(const MacroCells& cells, const std::vector<std::uint8_t>& sampled) {
+// Step 4: the sampled cells on the border of the sampled region (their coordinates).
+inline std::vector<glm::ivec3> border_cells(const MacroCells& cells, const std::vector<std::uint8_t>& sampled) {
     const glm::ivec3 n = cells.dims;
-    std::vector<std::uint32_t> border;
+    std::vector<glm::ivec3> border;
     for (int z = 0; z < n.z; ++z)
         for (int y = 0; y < n.y; ++y)
             for (int x = 0; x < n.x; ++x) {
@@ -55,7 +55,7 @@ inline std::vector<std::uint32_t> border_cells(const MacroCells& cells, const st
                         neighbour[axis] += side;
                         on_border = on_border || !sampled[cells.index(neighbour)];
                     }
-                if (on_border) border.push_back(std::uint32_t(cells.index(c)));
+                if (on_border) border.push_back(c);
             }
     return border;
 }
@@ -91,7 +91,7 @@ struct RayBounds {
 // the volume's box the argument of step 4 fails (a ray may start inside a sampled region), and
 // every pixel gets [0, +inf): no bounds.
 inline void draw_ray_bounds(const Camera& camera, const Volume& volume, const MacroCells& cells,
-                            const std::vector<std::uint32_t>& border, int threads, RayBounds& bounds) {
+                            const std::vector<glm::ivec3>& border, int threads, RayBounds& bounds) {
     const int width = camera.width, height = camera.height;
     const std::size_t pixels = std::size_t(width) * std::size_t(height);
     bounds.width = width;
@@ -108,44 +108,44 @@ inline void draw_ray_bounds(const Camera& camera, const Volume& volume, const Ma
 
     // Steps 1 and 2 per cell: its rectangle of pixels and its range of distances.  A point q (from
     // the eye) appears at x = a_x (q.right) / (q.forward) + b_x, and likewise y (Camera::pixel_of);
-    // the three dot products are linear in q, so each corner's are the lower corner's plus its
-    // offset along each axis.
+    // the three dot products are linear in q, so each corner's are the lower corner's plus the
+    // cell's edges along the axes it adds, turned into view coordinates once.
     struct Footprint { int x0, x1, y0, y1; float t_nearest_mm, t_farthest_mm; };
     std::vector<Footprint> footprints(border.size());
     const double a_x = 0.5 * width / (camera.tan_half_fov * double(width) / double(height)), b_x = 0.5 * width - 0.5;
     const double a_y = -0.5 * height / camera.tan_half_fov, b_y = 0.5 * height - 0.5;
     const glm::dmat3 view_from_world = glm::transpose(glm::dmat3(camera.right, camera.up, camera.forward));
+    const glm::dvec3 cell_mm = double(cells.cell_voxels) * volume.spacing_mm;
+    const glm::dmat3 view_edges = view_from_world * glm::dmat3(cell_mm.x, 0, 0, 0, cell_mm.y, 0, 0, 0, cell_mm.z);
+    // floor(x) for the rectangle's bounds, clamped to [-2, n + 2] first: no call to floor, and
+    // no overflow however far off the image a corner lands.
+    auto pixel_floor = [](double x, int n) { return int(std::clamp(x, -2.0, n + 2.0) + 3.0) - 3; };
     const int chunk = 1024;   // cells per task
     parallel_rows(int((border.size() + chunk - 1) / chunk), threads, [&](int task) {
         const std::size_t end = std::min(border.size(), std::size_t(task + 1) * chunk);
         for (std::size_t i = std::size_t(task) * chunk; i < end; ++i) {
-            const std::uint32_t index = border[i];
-            const glm::ivec3 c(int(index % std::uint32_t(cells.dims.x)),
-                               int(index / std::uint32_t(cells.dims.x) % std::uint32_t(cells.dims.y)),
-                               int(index / (std::uint32_t(cells.dims.x) * std::uint32_t(cells.dims.y))));
+            const glm::ivec3 c = border[i];
             // The cell's box in mm: voxels B c .. B (c + 1), the last ones cut at the volume's face.
-            const glm::dvec3 lo = glm::dvec3(c * cells.cell_voxels) * volume.spacing_mm;
-            const glm::dvec3 hi = glm::min(glm::dvec3((c + 1) * cells.cell_voxels) * volume.spacing_mm, volume_max_mm);
+            const glm::dvec3 lo = glm::dvec3(c) * cell_mm;
+            const glm::dvec3 hi = glm::min(lo + cell_mm, volume_max_mm);
             const glm::dvec3 far_corner = glm::mix(hi, lo, glm::greaterThan(camera.eye_mm, 0.5 * (lo + hi)));
             Footprint f{0, width - 1, 0, height - 1, float(glm::length(glm::clamp(camera.eye_mm, lo, hi) - camera.eye_mm)),
                         float(glm::length(far_corner - camera.eye_mm))};
             const glm::dvec3 view_lo = view_from_world * (lo - camera.eye_mm);   // (q.right, q.up, q.forward)
-            const glm::dmat3 view_size = view_from_world * glm::dmat3(glm::dvec3(hi.x - lo.x, 0, 0), glm::dvec3(0, hi.y - lo.y, 0),
-                                                                     glm::dvec3(0, 0, hi.z - lo.z));
+            const glm::dvec3 part = (hi - lo) / cell_mm;                         // 1, or less for the last cells
+            const glm::dvec3 edge_x = part.x * view_edges[0], edge_y = part.y * view_edges[1], edge_z = part.z * view_edges[2];
             double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY, z_min = INFINITY;
             for (int corner = 0; corner < 8; ++corner) {
-                glm::dvec3 q = view_lo;
-                if (corner & 1) q += view_size[0];
-                if (corner & 2) q += view_size[1];
-                if (corner & 4) q += view_size[2];
+                const glm::dvec3 q = view_lo + (corner & 1 ? edge_x : glm::dvec3(0.0)) +
+                                     (corner & 2 ? edge_y : glm::dvec3(0.0)) + (corner & 4 ? edge_z : glm::dvec3(0.0));
                 z_min = std::min(z_min, q.z);
                 const double per_z = 1.0 / q.z;
                 const double x = a_x * q.x * per_z + b_x, y = a_y * q.y * per_z + b_y;
                 x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
             }
-            if (z_min > 0.0) {   // all in front; else the whole image, to be safe
-                f.x0 = int(std::max(std::ceil(x0) - 1.0, 0.0)), f.x1 = int(std::min(std::floor(x1) + 1.0, width - 1.0));
-                f.y0 = int(std::max(std::ceil(y0) - 1.0, 0.0)), f.y1 = int(std::min(std::floor(y1) + 1.0, height - 1.0));
+            if (z_min > 0.0) {   // all in front (a pixel of margin each side); else the whole image, to be safe
+                f.x0 = std::max(pixel_floor(x0, width) - 1, 0), f.x1 = std::min(pixel_floor(x1, width) + 1, width - 1);
+                f.y0 = std::max(pixel_floor(y0, height) - 1, 0), f.y1 = std::min(pixel_floor(y1, height) + 1, height - 1);
             }
             footprints[i] = f;
         }
@@ -160,10 +160,8 @@ inline void draw_ray_bounds(const Camera& camera, const Volume& volume, const Ma
             for (int y = std::max(f.y0, band_y0); y <= std::min(f.y1, band_y1); ++y) {
                 float* first = &bounds.t_first_mm[std::size_t(y) * std::size_t(width)];
                 float* last = &bounds.t_last_mm[std::size_t(y) * std::size_t(width)];
-                for (int x = f.x0; x <= f.x1; ++x) {
-                    first[x] = std::min(first[x], f.t_nearest_mm);
-                    last[x] = std::max(last[x], f.t_farthest_mm);
-                }
+                for (int x = f.x0; x <= f.x1; ++x) first[x] = std::min(first[x], f.t_nearest_mm);   // two loops:
+                for (int x = f.x0; x <= f.x1; ++x) last[x] = std::max(last[x], f.t_farthest_mm);    // each vectorises
             }
         }
     });

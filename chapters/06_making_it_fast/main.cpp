@@ -228,7 +228,7 @@ int main(int argc, char** argv) {
         // The border of the sampled cells, whose boxes each frame draws into the image (eq. 6).
         // Only where cells are skipped: the bounds say where skipped cells are.
         const bool use_ray_bounds = settings.ray_bounds == "on" && settings.skip != "off";
-        const std::vector<std::uint32_t> border = use_ray_bounds ? border_cells(cells, sampled) : std::vector<std::uint32_t>();
+        const std::vector<glm::ivec3> border = use_ray_bounds ? border_cells(cells, sampled) : std::vector<glm::ivec3>();
         const RayContext context{step_mm, &table,
                                  settings.ert_epsilon > 0.0f ? 1.0f - settings.ert_epsilon : INFINITY,
                                  &cells, visible, settings.skip == "leap" ? &distance : nullptr,

@@ -153,9 +153,9 @@ TEST(RayBounds, TheBorderIsTheSampledCellsWithAFaceOnOneThatIsNot) {
     for (int z = 2; z <= 4; ++z)
         for (int y = 2; y <= 4; ++y)
             for (int x = 2; x <= 4; ++x) sampled[cells.index({x, y, z})] = 1;
-    std::vector<std::uint32_t> border = border_cells(cells, sampled);
+    std::vector<glm::ivec3> border = border_cells(cells, sampled);
     EXPECT_EQ(border.size(), 26u);
-    EXPECT_EQ(std::count(border.begin(), border.end(), std::uint32_t(cells.index({3, 3, 3}))), 0);
+    EXPECT_EQ(std::count(border.begin(), border.end(), glm::ivec3(3, 3, 3)), 0);
     sampled[cells.index({0, 5, 5})] = 1;
     sampled[cells.index({1, 5, 5})] = 1;   // face to face with the one on the grid's face: both border
     border = border_cells(cells, sampled);
