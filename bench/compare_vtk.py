@@ -83,7 +83,7 @@ def parse_args(argv):
                         "'all'; rows: " + ", ".join(r.name for r in ROWS))
     p.add_argument("--row", action="append", default=[], metavar="'NAME GLOB MAPPER MODE TARGET [OPT...]'",
                    help="add a row: chapter-folder glob, VTK mapper (cpu|gpu|none), VTK mode "
-                        "(mip|composite|none), target ratio (or none), then our options")
+                        "(mip|composite|none), target ratio (or none), then our options; it runs whatever --rows says")
     p.add_argument("--build-dir", action="append", default=[], metavar="DIR",
                    help="where the chapter binaries are (DIR/chapters/NN_name/chNN_name); "
                         "repeat to search several, first hit wins (default: build/release)")
@@ -180,6 +180,8 @@ def select_rows(p, args):
         if name not in by_name:
             p.error("--rows: unknown row %r (known: %s)" % (name, ", ".join(by_name)))
         rows.append(by_name[name])
+    # A row added with --row always runs, after the ones --rows names.
+    rows += [r for r in table[len(ROWS):] if r not in rows]
     return rows
 
 
@@ -263,11 +265,26 @@ def run_json(cmd, timeout):
     raise RuntimeError("no JSON line in the output of: %s" % shlex.join(cmd))
 
 
+def without_options(options, names):
+    """options without the given ones and their values (each takes one value)."""
+    out, skip = [], False
+    for word in options:
+        if skip:
+            skip = False
+        elif word in names:
+            skip = True
+        else:
+            out.append(word)
+    return out
+
+
 def ours_cmd(args, program, row, step, view, frames, out, extra=()):
     azimuth, elevation = view
+    # An option in extra replaces the row's own (the converged image's --ert 0 over a row's --ert).
+    ours = without_options(row.ours, {word for word in extra if word.startswith("--")})
     cmd = [program, "--volume", args.volume, "--width", str(args.width), "--height", str(args.height),
            "--azimuth", repr(azimuth), "--elevation", repr(elevation), "--step", repr(step),
-           "--threads", str(args.threads), "--out", out] + row.ours + list(extra)
+           "--threads", str(args.threads), "--out", out] + ours + list(extra)
     if frames:
         cmd += ["--frames", str(frames)]
     return cmd
