@@ -18,5 +18,11 @@ if(Python3_Interpreter_FOUND)
       --results ${bench_out}/results_missing --work ${bench_out}/work_missing)
   set_tests_properties(bench.smoke_missing_vtk_peer PROPERTIES
     PASS_REGULAR_EXPRESSION "compare_vtk: error: VTK's timing script is missing: [^\n]*no_such_dir")
-  set_tests_properties(bench.smoke bench.smoke_missing_vtk_peer PROPERTIES LABELS bench-smoke)
+  # A row added with --row runs beside the ones --rows names (it was once silently dropped).
+  add_test(NAME bench.smoke_extra_row
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/compare_vtk.py --quick --no-vtk
+      --rows ch01-plumbing --row "ch06-extra 06_* none none none --ert 0.01"
+      --require ch01-plumbing,ch06-extra --build-dir ${CMAKE_BINARY_DIR} --volume ${CRANIUM_PATH}
+      --results ${bench_out}/results_extra --work ${bench_out}/work_extra)
+  set_tests_properties(bench.smoke bench.smoke_missing_vtk_peer bench.smoke_extra_row PROPERTIES LABELS bench-smoke)
 endif()
