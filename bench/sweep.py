@@ -12,7 +12,8 @@ Parts (--only, comma-separated; all by default):
                   0.05 mm step without early termination).
             Errors: RMSE, max abs error, PSNR over RGB (bench/sweep_tool compare).
   ert       error and time against the early-termination threshold, at the default step.
-  speedup   each acceleration switched on one after the other, one thread, then two.
+  speedup   each acceleration switched on one after the other, one thread, then two (3 interleaved
+            rounds, the median of their medians).
   scaling   time against image side (128 .. 1024) and against volume side (sphere:64 .. 512).
   ch06      chapter 06 against chapters 04 (composite) and 02 (MIP) on the benchmark scene, six
             views, steps 0.4785 and 1.0 mm, interleaved.
@@ -29,6 +30,7 @@ import argparse
 import csv
 import json
 import os
+import statistics
 import random
 import shlex
 import subprocess
@@ -220,8 +222,11 @@ def ert_sweep(sweep):
 
 
 def speedup_sweep(sweep):
-    """Each acceleration added to the previous ones, at the default step, on the benchmark scene."""
-    frames = 3 if sweep.args.quick else 7
+    """Each acceleration added to the previous ones, at the default step, on the benchmark scene;
+    the steps interleaved in rounds, each time the median of the rounds' medians (one run each
+    was too noisy on a shared machine to rank neighbours)."""
+    frames = 3 if sweep.args.quick else 5
+    rounds = 1 if sweep.args.quick else 3
     if not os.path.exists(CT):
         return
     scene = ["--volume", CT, "--width", "512", "--height", "512"]
@@ -230,27 +235,36 @@ def speedup_sweep(sweep):
             ("every sample (ch04 --no-skip --ert 0)", "04_front_to_back", ["--no-skip", "--ert", "0"]),
             ("+ early termination (ch04 --no-skip)", "04_front_to_back", ["--no-skip"]),
             ("+ voxel-cell skipping (ch04)", "04_front_to_back", []),
-            ("macro cells instead (ch06 --skip cells)", "06_making_it_fast", ["--skip", "cells"]),
+            ("macro cells instead (ch06 --skip cells --ray-bounds off)", "06_making_it_fast",
+             ["--skip", "cells", "--ray-bounds", "off"]),
             ("+ leaping (ch06 --ray-bounds off)", "06_making_it_fast", ["--ray-bounds", "off"]),
             ("+ ray bounds (ch06)", "06_making_it_fast", []),
         ],
         "max": [
             ("every sample (ch05 --jitter off)", "05_making_it_right", ["--ray", "max", "--jitter", "off"]),
             ("voxel-cell skipping (ch02)", "02_sampling", ["--ray", "max"]),
-            ("macro cells (ch06 --skip cells)", "06_making_it_fast", ["--ray", "max", "--skip", "cells", "--refine-peak", "off"]),
+            ("macro cells (ch06 --skip cells --ray-bounds off)", "06_making_it_fast",
+             ["--ray", "max", "--skip", "cells", "--refine-peak", "off", "--ray-bounds", "off"]),
             ("+ leaping (ch06 --ray-bounds off)", "06_making_it_fast", ["--ray", "max", "--refine-peak", "off", "--ray-bounds", "off"]),
             ("+ ray bounds (ch06)", "06_making_it_fast", ["--ray", "max", "--refine-peak", "off"]),
         ],
     }
     for ray, steps in runs.items():
         for threads in ["1", "2"]:
-            for name, chapter, options in steps:
-                if not sweep.binary(chapter):
-                    continue
-                stats = sweep.render(chapter, scene + options + ["--threads", threads],
-                                     os.path.join(sweep.args.work, "speedup.png"), frames)
+            steps_built = [(name, chapter, options) for name, chapter, options in steps if sweep.binary(chapter)]
+            times = {name: [] for name, _, _ in steps_built}
+            samples = {}
+            for _ in range(rounds):
+                for name, chapter, options in steps_built:
+                    stats = sweep.render(chapter, scene + options + ["--threads", threads],
+                                         os.path.join(sweep.args.work, "speedup.png"), frames)
+                    if stats.get("median_ms") is not None:
+                        times[name].append(stats["median_ms"])
+                    samples[name] = stats.get("samples")
+            for name, chapter, _ in steps_built:
                 sweep.record(part="speedup", scene="ct-" + ray, method=name, chapter=chapter, threads=int(threads),
-                             step_voxels=0.5, median_ms=stats.get("median_ms"), samples=stats.get("samples"))
+                             step_voxels=0.5, median_ms=statistics.median(times[name]) if times[name] else None,
+                             samples=samples.get(name))
     sweep.write_csv()
 
 

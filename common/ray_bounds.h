@@ -1,5 +1,5 @@
-// Where each pixel's ray can meet a cell it samples (docs/06_making_it_fast.md, "Ray bounds",
-// eq. 6).
+// Where each pixel's ray can meet a cell it samples (docs/06_making_it_fast.md, "Where each ray
+// starts and stops: ray bounds", eq. 6).
 //
 // Leaping (common/macro_cells.h) crosses large empty boxes, but a ray still walks, cell by cell,
 // the empty cells just in front of the surface it is heading for, and restarts its walk after each
@@ -11,7 +11,7 @@
 //  2. With all eight corners in front of the eye, the box appears inside the rectangle around the
 //     corners' images (its image is their convex hull), so only rays through pixels in that
 //     rectangle (widened by a pixel against rounding) can meet it.
-//  3. Per pixel, t_first is the nearest distance of 1 over the cells whose rectangle holds the
+//  3. Per pixel, t_first is the nearest distance of step 1 over the cells whose rectangle holds the
 //     pixel, t_last the farthest.  Along the ray, every point nearer than t_first and farther than
 //     t_last lies in a cell that is skipped, so the walk can start at t_first and stop at t_last:
 //     the samples left out are ones it would have skipped, and the image stays the same.  A pixel

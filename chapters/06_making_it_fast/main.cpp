@@ -187,7 +187,7 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"leap", "cells", "off"}))->capture_default_str();
     app.add_option("--ray-bounds", settings.ray_bounds, "on: each ray starts and stops where it can first and "
                    "last meet a cell to sample, from the cells' boxes drawn into the image (eq. 6; the image "
-                   "is the same); off: every ray walks from where it enters the volume (not with --skip off)")
+                   "is the same); off: every ray walks from where it enters the volume (as it always does with --skip off)")
         ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
     app.add_option("--cell", settings.cell_voxels, "macro cell side, voxels")->check(CLI::Range(1, 256))->capture_default_str();
     app.add_option("--tiles", settings.tiles, "on: threads take tiles of 8 x 8 pixels; off: rows (chapter 04)")

@@ -3,7 +3,7 @@
 //  * composite against chapter 04 and MIP (--refine-peak off) against chapter 05, on phantoms and the CT, over
 //    steps, reconstructions, views (a grazing one and one from inside the box) and cell sizes;
 //  * the same for --skip leap, cells and off, --tiles on and off, 1 and 2 threads, and with and
-//    without the ray bounds (--ray-bounds), which also leave the samples interpolated the same;
+//    without the ray bounds (--ray-bounds);
 //  * early termination stays within its bound, eps times the brightest colour;
 //  * refining MIP's peak brings it closer to the converged image and never darkens a pixel;
 //  * skipping really leaves samples out (the "samples" count), and bad options write no image.
@@ -115,8 +115,10 @@ TEST(Chapter06, SkippingTilesAndThreadsNeverChangeThePixels) {
 }
 
 // The ray bounds (eq. 6) only leave out samples the walk would skip: with and without them the
-// image is the same, and so is the count of samples interpolated, on every scene (a grazing view,
-// the eye inside the box) and for both ray functions.
+// image is the same on every scene (a grazing view, the eye inside the box) and for both ray
+// functions, and on these scenes so is the count of samples interpolated (a walk restarted at
+// t_first can round a cell face differently and move a sample on it to the next cell: 5 of 6.5
+// million on the benchmark's MIP, docs/06; never a pixel).
 TEST(Chapter06, RayBoundsNeverChangeThePixels) {
     auto samples_of = [](const std::string& output) {
         const std::size_t at = output.find("\"samples\": ");
