@@ -33,15 +33,21 @@ struct Camera {
     // The inverse: where in the image a point p in front of the eye appears, in pixels, so that
     // ray_through_pixel(x, y) passes through p when p lands on (x, y) (pixel centres at whole
     // numbers).  `in_front` is false for p at or behind the eye's plane, which has no image.
+    // In view coordinates (q.right, q.up, q.forward) of q = p - eye the image point is
+    // x = a_x (q.right / q.forward) + b_x and y = a_y (q.up / q.forward) + b_y.
+    struct ImageScale { double a_x, b_x, a_y, b_y; };
+    ImageScale image_scale() const {
+        const double aspect = double(width) / double(height);
+        return {0.5 * width / (tan_half_fov * aspect), 0.5 * width - 0.5, -0.5 * height / tan_half_fov,
+                0.5 * height - 0.5};
+    }
     struct ImagePoint { double x, y; bool in_front; };
     ImagePoint pixel_of(glm::dvec3 p_mm) const {
         const glm::dvec3 q = p_mm - eye_mm;
         const double z = glm::dot(q, forward);
         if (!(z > 0.0)) return {0.0, 0.0, false};
-        const double aspect = double(width) / double(height);
-        const double sx = glm::dot(q, right) / z, sy = glm::dot(q, up) / z;
-        return {(sx / (tan_half_fov * aspect) + 1.0) * 0.5 * width - 0.5,
-                (1.0 - sy / tan_half_fov) * 0.5 * height - 0.5, true};
+        const ImageScale scale = image_scale();
+        return {scale.a_x * glm::dot(q, right) / z + scale.b_x, scale.a_y * glm::dot(q, up) / z + scale.b_y, true};
     }
 };
 

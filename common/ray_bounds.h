@@ -107,13 +107,13 @@ inline void draw_ray_bounds(const Camera& camera, const Volume& volume, const Ma
     bounds.t_last_mm.assign(pixels, -INFINITY);
 
     // Steps 1 and 2 per cell: its rectangle of pixels and its range of distances.  A point q (from
-    // the eye) appears at x = a_x (q.right) / (q.forward) + b_x, and likewise y (Camera::pixel_of);
-    // the three dot products are linear in q, so each corner's are the lower corner's plus the
-    // cell's edges along the axes it adds, turned into view coordinates once.
+    // the eye) appears at x = a_x (q.right) / (q.forward) + b_x, and likewise y (Camera::pixel_of,
+    // Camera::image_scale); the three dot products are linear in q, so each corner's are the lower
+    // corner's plus the cell's edges along the axes it adds, turned into view coordinates once.
     struct Footprint { int x0, x1, y0, y1; float t_nearest_mm, t_farthest_mm; };
     std::vector<Footprint> footprints(border.size());
-    const double a_x = 0.5 * width / (camera.tan_half_fov * double(width) / double(height)), b_x = 0.5 * width - 0.5;
-    const double a_y = -0.5 * height / camera.tan_half_fov, b_y = 0.5 * height - 0.5;
+    const Camera::ImageScale scale = camera.image_scale();
+    const double a_x = scale.a_x, b_x = scale.b_x, a_y = scale.a_y, b_y = scale.b_y;
     const glm::dmat3 view_from_world = glm::transpose(glm::dmat3(camera.right, camera.up, camera.forward));
     const glm::dvec3 cell_mm = double(cells.cell_voxels) * volume.spacing_mm;
     const glm::dmat3 view_edges = view_from_world * glm::dmat3(cell_mm.x, 0, 0, 0, cell_mm.y, 0, 0, 0, cell_mm.z);
