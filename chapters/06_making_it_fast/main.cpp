@@ -11,7 +11,7 @@
 //    (common/ray_bounds.h, eq. 6).  No sample moves, so the image is chapter 04's bit for bit
 //    (chapter 05's with --jitter off, for MIP with --refine-peak off);
 //  * early ray termination, as in chapter 04; for MIP, once the maximum reaches white;
-//  * threads on tiles of 8 x 8 pixels instead of rows, for the cache;
+//  * threads on tiles of 32 x 32 pixels instead of rows (docs/06, "Tiles");
 //  * and one thing for accuracy, bought cheaply: MIP's peak refined by two more samples a quarter
 //    step either side of the brightest one (eq. 4), halving the error of a given step.
 #include <algorithm>
@@ -46,8 +46,8 @@ struct Settings {
     std::string skip = "leap";             // leap: cells, and leaps across empty boxes | cells | off
     std::string ray_bounds = "on";         // on: each ray only between its first and last cell to sample (eq. 6)
     int cell_voxels = 4;                   // macro cell side, voxels (docs/06, "Cell size")
-    std::string tiles = "on";              // on: threads take 8 x 8 tiles | off: rows, as chapter 04
-    int tile_pixels = 8;                   // tile side, pixels
+    std::string tiles = "on";              // on: threads take square tiles | off: rows, as chapter 04
+    int tile_pixels = 32;                  // the tiles' side, pixels (docs/06, "Tiles")
     std::string window;                    // --ray max: "LO,HI" shown black and white; "" = auto
     std::string refine_peak = "on";        // --ray max: probe a quarter step either side of the peak (eq. 4)
 };
@@ -148,6 +148,8 @@ template <class Sample>
 // ---- tiles (docs/06, "Tiles") ---------------------------------------------------------------------
 // Threads take the next free tile of tile x tile pixels from a shared counter: the rays of a tile
 // are close together in the volume, so they reuse the voxels each other brought into the cache.
+// Taking a tile costs the threads a trip of the counter's cache line between the cores, so tiles
+// are not small: 8 x 8 (4096 a frame) measured 6-8 % slower than 32 x 32 on 2 threads.
 // Each pixel is computed by one thread from the same inputs: the image is the same for any count.
 template <class PixelFunction>
 void parallel_tiles(int width, int height, int tile, int threads, PixelFunction&& render_pixel) {
@@ -190,8 +192,10 @@ int main(int argc, char** argv) {
                    "is the same); off: every ray walks from where it enters the volume (as it always does with --skip off)")
         ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
     app.add_option("--cell", settings.cell_voxels, "macro cell side, voxels")->check(CLI::Range(1, 256))->capture_default_str();
-    app.add_option("--tiles", settings.tiles, "on: threads take tiles of 8 x 8 pixels; off: rows (chapter 04)")
+    app.add_option("--tiles", settings.tiles, "on: threads take square tiles of --tile-pixels; off: rows (chapter 04)")
         ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
+    app.add_option("--tile-pixels", settings.tile_pixels, "tile side, pixels (docs/06, \"Tiles\": 8 measured slower)")
+        ->check(CLI::Range(1, 8192))->capture_default_str();
     app.add_option("--window", settings.window,
                    "--ray max: LO,HI, the data values shown black and white (default: 0,2000 on int16 "
                    "data such as the CT; the volume's value range otherwise)");

@@ -24,5 +24,18 @@ if(Python3_Interpreter_FOUND)
       --rows ch01-plumbing --row "ch06-extra 06_* none none none --ert 0.01"
       --require ch01-plumbing,ch06-extra --build-dir ${CMAKE_BINARY_DIR} --volume ${CRANIUM_PATH}
       --results ${bench_out}/results_extra --work ${bench_out}/work_extra)
-  set_tests_properties(bench.smoke bench.smoke_missing_vtk_peer bench.smoke_extra_row PROPERTIES LABELS bench-smoke)
+  # bench/ab.py: variants side by side, and a variant that changes the picture is reported (exit 2).
+  add_test(NAME bench.ab_smoke
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/ab.py --chapter 06_* --volume shepp-logan:48
+      --width 40 --height 32 --rounds 1 --frames 1 --variant "tiles 8=--tile-pixels 8" --variant "rows=--tiles off"
+      --build-dir ${CMAKE_BINARY_DIR} --results ${bench_out}/results_ab --work ${bench_out}/work_ab)
+  set_tests_properties(bench.ab_smoke PROPERTIES PASS_REGULAR_EXPRESSION "\\| rows \\| [0-9.]+ \\| [0-9.]+ \\| yes \\|")
+  add_test(NAME bench.ab_reports_a_changed_image
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/ab.py --chapter 06_* --volume shepp-logan:48
+      --width 40 --height 32 --rounds 1 --frames 1 --variant "plain=" --variant "coarse ert=--ert 0.5"
+      --build-dir ${CMAKE_BINARY_DIR} --results ${bench_out}/results_ab2 --work ${bench_out}/work_ab2)
+  set_tests_properties(bench.ab_reports_a_changed_image PROPERTIES
+    PASS_REGULAR_EXPRESSION "\\| coarse ert \\| [0-9.]+ \\| [0-9.]+ \\| NO \\|")
+  set_tests_properties(bench.smoke bench.smoke_missing_vtk_peer bench.smoke_extra_row bench.ab_smoke
+    bench.ab_reports_a_changed_image PROPERTIES LABELS bench-smoke)
 endif()

@@ -2,7 +2,7 @@
 // --jitter off for MIP) bit for bit, whatever it skips, however its threads share the pixels:
 //  * composite against chapter 04 and MIP (--refine-peak off) against chapter 05, on phantoms and the CT, over
 //    steps, reconstructions, views (a grazing one and one from inside the box) and cell sizes;
-//  * the same for --skip leap, cells and off, --tiles on and off, 1 and 2 threads, and with and
+//  * the same for --skip leap, cells and off, --tiles on and off, tile sides, 1 and 2 threads, and with and
 //    without the ray bounds (--ray-bounds);
 //  * early termination stays within its bound, eps times the brightest colour;
 //  * refining MIP's peak brings it closer to the converged image and never darkens a pixel;
@@ -111,6 +111,10 @@ TEST(Chapter06, SkippingTilesAndThreadsNeverChangeThePixels) {
                     EXPECT_TRUE(same_pixels(reference, render_exr(kProgram, with(scene, {"--ray", ray, "--skip", skip,
                                                                   "--tiles", tiles, "--threads", threads}), "variant")))
                         << ray << " --skip " << skip << " --tiles " << tiles << " --threads " << threads;
+        for (const std::string tile : {"1", "7", "8", "64"})   // 7: tiles cut at the image's edges
+            EXPECT_TRUE(same_pixels(reference, render_exr(kProgram, with(scene, {"--ray", ray, "--tile-pixels", tile,
+                                                                                 "--threads", "2"}), "variant")))
+                << ray << " --tile-pixels " << tile;
     }
 }
 
