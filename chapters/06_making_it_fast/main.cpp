@@ -8,14 +8,16 @@
 //    across boxes of such cells it leaps (eq. 3); inside the cells it samples, chapter 04's test
 //    of each sample's voxel cell, as one bit per cell (eq. 5); and each ray starts and stops where
 //    it can first and last meet a cell to sample, from the cells' boxes drawn into the image
-//    (common/ray_bounds.h, eq. 6).  No sample moves, so the image is chapter 04's bit for bit
-//    (chapter 05's with --jitter off, for MIP with --refine-peak off);
+//    (common/ray_bounds.h, eq. 6); once a ray has met the object it steps sample by sample, and
+//    walks again only after a run of samples that cannot show (eq. 7).  No sample moves, so the
+//    image is chapter 04's bit for bit (chapter 05's with --jitter off, for MIP with --refine-peak off);
 //  * early ray termination, as in chapter 04; for MIP, once the maximum reaches white;
 //  * threads on tiles of 32 x 32 pixels instead of rows (docs/06, "Tiles");
 //  * and one thing for accuracy, bought cheaply: MIP's peak refined by two more samples a quarter
 //    step either side of the brightest one (eq. 4), halving the error of a given step.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -45,6 +47,7 @@ struct Settings {
     float ert_epsilon = 1.0f / 512.0f;     // stop at A' >= 1 - epsilon; 0: never (docs/04, eq. 5)
     std::string skip = "leap";             // leap: cells, and leaps across empty boxes | cells | off
     std::string ray_bounds = "on";         // on: each ray only between its first and last cell to sample (eq. 6)
+    std::string after_hit = "samples";     // samples: after a ray's first hit, sample by sample (eq. 7) | cells
     int cell_voxels = 4;                   // macro cell side, voxels (docs/06, "Cell size")
     std::string tiles = "on";              // on: threads take square tiles | off: rows, as chapter 04
     int tile_pixels = 32;                  // the tiles' side, pixels (docs/06, "Tiles")
@@ -68,20 +71,28 @@ struct RayContext {
     const std::vector<std::uint8_t>& visible;   // per macro cell: the table shows some value in it
     const std::vector<std::uint8_t>* distance;  // per cell: cells to the nearest one to sample; or none
     const VisibleCellBits* voxel_cells;         // per voxel cell: may a sample in it show? or none
+    bool step_after_hit;           // after a ray's first sample that may show: sample by sample (eq. 7)
     bool skip;                     // false: no cell is skipped (for comparison)
     GreyWindow window;             // --ray max: black and white
     bool refine_peak;              // --ray max: probe either side of the brightest sample (eq. 4)
 };
 
-// ---- front-to-back compositing over the cells that can show (docs/06, eq. 1) --------------------
+// ---- front-to-back compositing over the cells that can show (docs/06, eq. 1, 7) -----------------
 // Chapter 04's samples at the same positions, numbered (MarchSamples, common/macro_cells.h).
 // march_skipping walks the macro cells along the ray, over [range.t_begin, range.t_end] (eq. 6),
 // and hands over only the samples of cells whose value range the transfer function shows; the
 // others would each add (0, 0, 0, 0).  Of those, a sample whose eight voxels are all below the
-// first visible value is not interpolated.
+// first visible value is not interpolated (eq. 5).  Once a ray has met a sample that passes that
+// test it is at the object, where nearly every cell is sampled and the walk only costs: from
+// there on it takes chapter 04's loop, sample by sample with the same test, until kWalkAgain
+// samples in a row fail it, and then walks again (eq. 7).  Either way the samples added are the
+// same, so the image stays chapter 04's.
 // [[gnu::flatten]] inlines everything the loop calls (the interpolation, the table lookup): without
 // it GCC calls them and saves and restores registers around every sample (measured: 0.87 of the
 // time with it).  Inlining does not change the arithmetic, so the image stays the same.
+// After how many samples in a row that cannot show a ray walks the macro cells again (eq. 7).
+constexpr int kWalkAgain = 16;
+
 // [quote:skipping_loop] chapter 04's loop, over the samples of the cells that can show
 template <class Sample, class CellOf>
 [[gnu::flatten]] glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, WalkRange range, Sample&& sample,
@@ -89,22 +100,50 @@ template <class Sample, class CellOf>
     glm::vec4 in_front(0.0f);                   // nothing in front yet
     int read = 0;                               // samples read (a local: it stays in a register)
     const MarchSamples steps(ray, context.step_mm);   // march()'s samples, by number
-    march_skipping(*context.cells, steps, [&](std::size_t cell) { return context.skip && !context.visible[cell]; },
-                   [&](int k_begin, int k_end) {
-        for (int k = k_begin; k < k_end; ++k) {
+    // Chapter 04's loop body for sample k at p, in voxel cell `cell`: false once the ray is opaque.
+    auto add_sample = [&](int k, glm::vec3 p, const auto& cell) {
+        const float value = sample(p, cell);
+        ++read;
+        if (value < context.table->invisible_below) return true;   // transparent: nothing to add (docs/03)
+        const glm::vec4 sample_rgba = k < steps.steps.full_steps ? context.table->lookup(value)
+                                                                 : context.table->lookup_for_length(value, steps.length_mm(k));
+        in_front += (1.0f - in_front.a) * sample_rgba;   // "under" (docs/04, eq. 2)
+        return in_front.a < context.opaque_alpha;        // early ray termination (docs/04, eq. 5)
+    };
+    // The walk hands over samples from k_first on (after a stretch sample by sample, from where it ended).
+    int k_first = 0;
+    float t_walk = range.t_begin;
+    for (bool opaque = false; !opaque;) {
+        int k_hit = -1;                         // the first sample that may show: from here, sample by sample
+        march_skipping(*context.cells, steps, [&](std::size_t cell) { return context.skip && !context.visible[cell]; },
+                       [&](int k_begin, int k_end) {
+            for (int k = std::max(k_begin, k_first); k < k_end; ++k) {
+                const glm::vec3 p = steps.position(k);
+                const auto cell = cell_of(p);                                  // its voxel cell, found once
+                if (context.voxel_cells && !context.voxel_cells->may_show(cell.index)) continue;   // its 8 voxels: invisible (eq. 5)
+                if (!add_sample(k, p, cell)) return opaque = true, false;
+                if (context.step_after_hit) return k_hit = k + 1, false;   // at the object: stop walking (eq. 7)
+            }
+            return true;
+        }, context.distance, t_walk, range.t_end);
+        if (k_hit < 0 || opaque) break;
+        // Sample by sample, up to t_end (the samples beyond are skipped ones), until kWalkAgain in a
+        // row cannot show: the ray has left the object, and walks again from the next sample on.
+        const int k_end = std::isfinite(range.t_end)
+                              ? std::min(steps.count, int(std::max(range.t_end, 0.0f) / context.step_mm + 1.5f))
+                              : steps.count;
+        int k = k_hit;
+        for (int misses = 0; k < k_end && misses < kWalkAgain; ++k) {
             const glm::vec3 p = steps.position(k);
-            const auto cell = cell_of(p);                                  // its voxel cell, found once
-            if (context.voxel_cells && !context.voxel_cells->may_show(cell.index)) continue;   // its 8 voxels: invisible (eq. 5)
-            const float value = sample(p, cell);
-            ++read;
-            if (value < context.table->invisible_below) continue;   // transparent: nothing to add (docs/03)
-            const glm::vec4 sample_rgba = k < steps.steps.full_steps ? context.table->lookup(value)
-                                                                     : context.table->lookup_for_length(value, steps.length_mm(k));
-            in_front += (1.0f - in_front.a) * sample_rgba;   // "under" (docs/04, eq. 2)
-            if (!(in_front.a < context.opaque_alpha)) return false;   // early ray termination (docs/04, eq. 5)
+            const auto cell = cell_of(p);
+            if (!context.voxel_cells->may_show(cell.index)) { ++misses; continue; }   // eq. 5, as above
+            misses = 0;
+            if (!add_sample(k, p, cell)) { opaque = true; break; }
         }
-        return true;
-    }, context.distance, range.t_begin, range.t_end);
+        if (opaque || k >= k_end) break;
+        k_first = k;                            // the walk goes on from sample k, t_k = (k + 1/2) step:
+        t_walk = float(k) * context.step_mm;    // half a step before it, clear of rounding
+    }
     samples = read;
     return in_front;
 }
@@ -191,6 +230,11 @@ int main(int argc, char** argv) {
                    "last meet a cell to sample, from the cells' boxes drawn into the image (eq. 6; the image "
                    "is the same); off: every ray walks from where it enters the volume (as it always does with --skip off)")
         ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
+    app.add_option("--after-hit", settings.after_hit, "composite: after a ray's first sample that may show, samples: "
+                   "go on sample by sample, testing each voxel cell, and walk again after " +
+                   std::to_string(kWalkAgain) + " in a row that cannot show (eq. 7; the image is the same); "
+                   "cells: keep walking the macro cells")
+        ->check(CLI::IsMember({"samples", "cells"}))->capture_default_str();
     app.add_option("--cell", settings.cell_voxels, "macro cell side, voxels")->check(CLI::Range(1, 256))->capture_default_str();
     app.add_option("--tiles", settings.tiles, "on: threads take square tiles of --tile-pixels; off: rows (chapter 04)")
         ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
@@ -236,7 +280,7 @@ int main(int argc, char** argv) {
         const RayContext context{step_mm, &table,
                                  settings.ert_epsilon > 0.0f ? 1.0f - settings.ert_epsilon : INFINITY,
                                  &cells, visible, settings.skip == "leap" ? &distance : nullptr,
-                                 use_voxel_cells ? &voxel_cells : nullptr,
+                                 use_voxel_cells ? &voxel_cells : nullptr, use_voxel_cells && settings.after_hit == "samples",
                                  settings.skip != "off", window, settings.refine_peak == "on"};
 
         // ---- the camera -----------------------------------------------------------------------

@@ -2,13 +2,15 @@
 // --jitter off for MIP) bit for bit, whatever it skips, however its threads share the pixels:
 //  * composite against chapter 04 and MIP (--refine-peak off) against chapter 05, on phantoms and the CT, over
 //    steps, reconstructions, views (a grazing one and one from inside the box) and cell sizes;
-//  * the same for --skip leap, cells and off, --tiles on and off, tile sides, 1 and 2 threads, and with and
-//    without the ray bounds (--ray-bounds);
+//  * the same for --skip leap, cells and off, --tiles on and off, tile sides, 1 and 2 threads, with and
+//    without the ray bounds (--ray-bounds), and walking or stepping after the first hit (--after-hit);
 //  * early termination stays within its bound, eps times the brightest colour;
 //  * refining MIP's peak brings it closer to the converged image and never darkens a pixel;
 //  * skipping really leaves samples out (the "samples" count), and bad options write no image.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -116,6 +118,49 @@ TEST(Chapter06, SkippingTilesAndThreadsNeverChangeThePixels) {
                                                                                  "--threads", "2"}), "variant")))
                 << ray << " --tile-pixels " << tile;
     }
+}
+
+// After a ray's first sample that may show it goes on sample by sample, and back to the walk after
+// kWalkAgain samples that cannot (eq. 7): the image is the same as walking all the way, on every
+// scene, and so is the count of samples read for these transfer functions, which show everything
+// above a value.  A band transfer function (opaque only between two values) leaves cells above
+// the band that the walk skips but whose voxel cells pass eq. 5's test: sample by sample reads
+// those too (they add exactly nothing), so there only the pixels are compared, and the count can
+// only grow.
+TEST(Chapter06, SteppingAfterTheHitNeverChangesThePixels) {
+    auto samples_of = [](const std::string& output) {
+        const std::size_t at = output.find("\"samples\": ");
+        return at == std::string::npos ? -1.0 : std::stod(output.substr(at + 11));
+    };
+    auto band_tf = [](const std::string& name, double lo, double hi, double outside_lo, double outside_hi) {
+        const std::string path = test_output_path(name);
+        std::ofstream(path) << "unit_distance_mm 1\nopacity " << outside_lo << " 0\nopacity " << lo << " 0.6\nopacity "
+                            << hi << " 0.6\nopacity " << outside_hi << " 0\ncolour " << outside_lo << " 1 0.8 0.6\n";
+        return path;
+    };
+    const std::string phantom_band = band_tf("band_phantom.tf", 0.26, 0.34, 0.24, 0.36);
+    const std::string ct_band = band_tf("band_ct.tf", 300, 360, 290, 370);
+    for (const auto& scene : scenes())
+        for (const std::string step : {"", "0.4"}) {
+            auto args = with(scene, {"--frames", "1"});
+            if (!step.empty()) {
+                if (std::find(scene.begin(), scene.end(), "--step") != scene.end()) continue;   // it has its own
+                args = with(args, {"--step", step});
+            }
+            std::string output_cells, output_samples;
+            const Image cells = render_exr(kProgram, with(args, {"--after-hit", "cells"}), "walk", &output_cells);
+            const Image samples = render_exr(kProgram, with(args, {"--after-hit", "samples"}), "step", &output_samples);
+            EXPECT_TRUE(same_pixels(cells, samples)) << scene[1] << " step " << step;
+            EXPECT_EQ(samples_of(output_cells), samples_of(output_samples)) << scene[1] << " step " << step;
+            const std::string band = scene[1] == VR_CRANIUM_PATH ? ct_band : phantom_band;
+            std::string band_cells_output, band_samples_output;
+            const Image band_cells = render_exr(kProgram, with(args, {"--tf", band, "--after-hit", "cells"}), "band_walk",
+                                                &band_cells_output);
+            const Image band_samples = render_exr(kProgram, with(args, {"--tf", band}), "band_step", &band_samples_output);
+            EXPECT_TRUE(same_pixels(band_cells, band_samples)) << scene[1] << " band, step " << step;
+            EXPECT_GE(samples_of(band_samples_output), samples_of(band_cells_output)) << scene[1] << " band";
+            EXPECT_GT(samples_of(band_cells_output), 0.0) << scene[1] << " band: the band should show";
+        }
 }
 
 // The ray bounds (eq. 6) only leave out samples the walk would skip: with and without them the
