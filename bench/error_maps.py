@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""Where each renderer's error is: its benchmark frame and its difference from its own converged image.
+
+  /usr/bin/python3 bench/error_maps.py --row ch06-composite --step 1 --view 2 \\
+      [--work build/bench-work] [--gain 8] [--out docs/images/error_maps_ch06_s1_v2.png]
+
+Reads the images that `bench/compare_vtk.py --accuracy` leaves in --work (ROW_sSTEP_vVIEW_ours.png,
+ROW_vVIEW_ref_ours.png and the same for vtk) and draws, for ours and for VTK, the frame beside
+|frame - converged| (the largest of R, G, B, times --gain, so that 1/--gain is white).  The RMSE
+printed in each title is compare_vtk's (RGB, 0..1, 8-bit PNGs).  Run compare_vtk first.
+"""
+import argparse
+import os
+import sys
+
+import numpy
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import compare_vtk  # noqa: E402  (PNG reading, the error measure)
+
+import matplotlib  # noqa: E402
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402  (after choosing the Agg backend)
+
+REPO = compare_vtk.REPO
+
+
+def rgb(path):
+    width, height, channels, values = compare_vtk.read_png(path)
+    return numpy.asarray(values).reshape(height, width, channels)[:, :, :3]
+
+
+def main(argv):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], epilog=__doc__.split("\n\n", 1)[1],
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--row", required=True, help="a compare_vtk row, e.g. ch06-composite")
+    p.add_argument("--step", required=True, help="the step as compare_vtk names it (1, 0.478516)")
+    p.add_argument("--view", type=int, default=0)
+    p.add_argument("--work", default=os.path.join(REPO, "build", "bench-work"))
+    p.add_argument("--gain", type=float, default=8.0, help="error scale: an error of 1/GAIN is white (8)")
+    p.add_argument("--out", default=None, help="PNG to write (default docs/images/error_maps_ROW_sSTEP_vVIEW.png)")
+    args = p.parse_args(argv)
+    out = args.out or os.path.join(REPO, "docs", "images", "error_maps_%s_s%s_v%d.png" % (args.row, args.step, args.view))
+    panels = []
+    for who, name in (("ours", "ours"), ("vtk", "VTK 9.1")):
+        frame = os.path.join(args.work, "%s_s%s_v%d_%s.png" % (args.row, args.step, args.view, who))
+        ref = os.path.join(args.work, "%s_v%d_ref_%s.png" % (args.row, args.view, who))
+        for path in (frame, ref):
+            if not os.path.exists(path):
+                sys.exit("error_maps.py: %s is missing: run bench/compare_vtk.py --accuracy with this row, "
+                         "step and view first" % path)
+        rmse, worst = compare_vtk.rgb_error(frame, ref)
+        a, b = rgb(frame), rgb(ref)
+        panels.append((name, a, numpy.clip(numpy.abs(a - b).max(axis=2) * args.gain, 0.0, 1.0), rmse, worst))
+    figure, axes = plt.subplots(2, 2, figsize=(9, 9))
+    for row, (name, frame, error, rmse, worst) in enumerate(panels):
+        axes[row][0].imshow(frame)
+        axes[row][0].set_title("%s: step %s mm, view %d" % (name, args.step, args.view))
+        axes[row][1].imshow(error, cmap="gray", vmin=0.0, vmax=1.0)
+        axes[row][1].set_title("|frame - own converged| x %g\nRMSE %.4f, max %.3f" % (args.gain, rmse, worst))
+        for axis in axes[row]:
+            axis.set_xticks([])
+            axis.set_yticks([])
+    figure.suptitle("%s: where the error is (white: %.3f or more)" % (args.row, 1.0 / args.gain))
+    figure.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
+    figure.savefig(out, dpi=80)
+    print("error_maps.py: wrote %s (ours RMSE %.4f, VTK RMSE %.4f)" % (out, panels[0][3], panels[1][3]))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
