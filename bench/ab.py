@@ -62,17 +62,7 @@ def parse_args(argv):
         if not sep or not label.strip():
             p.error("--variant %r: write LABEL=OPTIONS (OPTIONS may be empty)" % spec)
         args.variants.append((label.strip(), shlex.split(options)))
-    for name in ("rounds", "frames", "width", "height", "threads"):
-        if getattr(args, name) < 1:
-            p.error("--%s must be at least 1" % name)
-    try:
-        args.step_list = [float(s) for s in args.steps.split(",") if s.strip()]
-    except ValueError:
-        p.error("--steps: not a comma-separated list of numbers: %r" % args.steps)
-    if not args.step_list or min(args.step_list) <= 0:
-        p.error("--steps: give positive steps in mm")
-    if not args.build_dir:
-        args.build_dir = [os.path.join(REPO, "build", "release")]
+    compare_vtk.check_run_options(p, args)
     return args
 
 

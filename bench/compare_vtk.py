@@ -139,6 +139,14 @@ def parse_args(argv):
         p.error("--no-vtk and --vtk-only exclude each other")
     if args.no_vtk and args.accuracy:
         p.error("--accuracy compares both renderers: drop --no-vtk")
+    check_run_options(p, args)
+    args.rows_selected = select_rows(p, args)
+    return args
+
+
+def check_run_options(p, args):
+    """What compare_vtk.py and ab.py check alike: counts of at least 1, --views >= 0, --steps a
+    list of positive mm (into args.step_list), and the default --build-dir."""
     for name in ("rounds", "frames", "width", "height", "threads"):
         if getattr(args, name) < 1:
             p.error("--%s must be at least 1" % name)
@@ -152,8 +160,6 @@ def parse_args(argv):
         p.error("--steps: give positive steps in mm")
     if not args.build_dir:
         args.build_dir = [os.path.join(REPO, "build", "release")]
-    args.rows_selected = select_rows(p, args)
-    return args
 
 
 def select_rows(p, args):
