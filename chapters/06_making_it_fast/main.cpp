@@ -77,6 +77,9 @@ struct RayContext {
     bool refine_peak;              // --ray max: probe either side of the brightest sample (eq. 4)
 };
 
+// After how many samples in a row that cannot show a ray walks the macro cells again (eq. 7).
+constexpr int kWalkAgain = 16;
+
 // ---- front-to-back compositing over the cells that can show (docs/06, eq. 1, 7) -----------------
 // Chapter 04's samples at the same positions, numbered (MarchSamples, common/macro_cells.h).
 // march_skipping walks the macro cells along the ray, over [range.t_begin, range.t_end] (eq. 6),
@@ -90,9 +93,6 @@ struct RayContext {
 // [[gnu::flatten]] inlines everything the loop calls (the interpolation, the table lookup): without
 // it GCC calls them and saves and restores registers around every sample (measured: 0.87 of the
 // time with it).  Inlining does not change the arithmetic, so the image stays the same.
-// After how many samples in a row that cannot show a ray walks the macro cells again (eq. 7).
-constexpr int kWalkAgain = 16;
-
 // [quote:skipping_loop] chapter 04's loop, over the samples of the cells that can show
 template <class Sample, class CellOf>
 [[gnu::flatten]] glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, WalkRange range, Sample&& sample,
@@ -188,7 +188,7 @@ template <class Sample>
 // Threads take the next free tile of tile x tile pixels from a shared counter: the rays of a tile
 // are close together in the volume, so they reuse the voxels each other brought into the cache.
 // Taking a tile costs the threads a trip of the counter's cache line between the cores, so tiles
-// are not small: 8 x 8 (4096 a frame) measured 6-8 % slower than 32 x 32 on 2 threads.
+// are not small: 8 x 8 (4096 a frame) measured about 7 % slower than 32 x 32 on 2 threads.
 // Each pixel is computed by one thread from the same inputs: the image is the same for any count.
 template <class PixelFunction>
 void parallel_tiles(int width, int height, int tile, int threads, PixelFunction&& render_pixel) {
