@@ -103,8 +103,8 @@ inline void draw_ray_bounds(const Camera& camera, const Volume& volume, const Ma
         bounds.t_last_mm.assign(pixels, INFINITY);
         return;
     }
-    bounds.t_first_mm.assign(pixels, INFINITY);
-    bounds.t_last_mm.assign(pixels, -INFINITY);
+    bounds.t_first_mm.resize(pixels);   // cleared band by band in step 3, by the thread that draws it
+    bounds.t_last_mm.resize(pixels);
 
     // Steps 1 and 2 per cell: its rectangle of pixels and its range of distances.  A point q (from
     // the eye) appears at x = a_x (q.right) / (q.forward) + b_x, and likewise y (Camera::pixel_of,
@@ -151,17 +151,24 @@ inline void draw_ray_bounds(const Camera& camera, const Volume& volume, const Ma
         }
     });
 
-    // Step 3, in bands of rows, each band drawn by one thread: four per thread, for balance.
+    // Step 3, in bands of rows, each band cleared (no cell yet) and drawn by one thread: four per
+    // thread, for balance.  Clearing here rather than before step 1 leaves the band in the thread's
+    // cache for the drawing (with the one loop below: 0.88 of this function's time on 2 threads).
     const int band = std::max(1, (height + 4 * threads - 1) / (4 * threads));   // rows per task
     parallel_rows((height + band - 1) / band, threads, [&](int task) {
         const int band_y0 = task * band, band_y1 = std::min(band_y0 + band, height) - 1;
+        const auto band_begin = std::ptrdiff_t(band_y0) * width, band_end = std::ptrdiff_t(band_y1 + 1) * width;
+        std::fill(bounds.t_first_mm.begin() + band_begin, bounds.t_first_mm.begin() + band_end, INFINITY);
+        std::fill(bounds.t_last_mm.begin() + band_begin, bounds.t_last_mm.begin() + band_end, -INFINITY);
         for (const Footprint& f : footprints) {
             if (f.x0 > f.x1 || f.y1 < band_y0 || f.y0 > band_y1) continue;
             for (int y = std::max(f.y0, band_y0); y <= std::min(f.y1, band_y1); ++y) {
                 float* first = &bounds.t_first_mm[std::size_t(y) * std::size_t(width)];
                 float* last = &bounds.t_last_mm[std::size_t(y) * std::size_t(width)];
-                for (int x = f.x0; x <= f.x1; ++x) first[x] = std::min(first[x], f.t_nearest_mm);   // two loops:
-                for (int x = f.x0; x <= f.x1; ++x) last[x] = std::max(last[x], f.t_farthest_mm);    // each vectorises
+                for (int x = f.x0; x <= f.x1; ++x) {
+                    first[x] = std::min(first[x], f.t_nearest_mm);
+                    last[x] = std::max(last[x], f.t_farthest_mm);
+                }
             }
         }
     });
