@@ -241,8 +241,10 @@ def speedup_sweep(sweep):
              ["--ray-bounds", "off", "--after-hit", "cells", "--tiles", "off"]),
             ("+ ray bounds (ch06 --after-hit cells --tiles off)", "06_making_it_fast",
              ["--after-hit", "cells", "--tiles", "off"]),
-            ("+ sample by sample after the hit (ch06 --tiles off)", "06_making_it_fast", ["--tiles", "off"]),
-            ("+ tiles (ch06)", "06_making_it_fast", []),
+            ("+ sample by sample after the hit (ch06 --tiles off --simd off)", "06_making_it_fast",
+             ["--tiles", "off", "--simd", "off"]),
+            ("+ tiles (ch06 --simd off)", "06_making_it_fast", ["--simd", "off"]),
+            ("+ four samples at a time (ch06)", "06_making_it_fast", []),
         ],
         "max": [
             ("every sample (ch05 --jitter off)", "05_making_it_right", ["--ray", "max", "--jitter", "off"]),

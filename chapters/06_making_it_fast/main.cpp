@@ -9,7 +9,8 @@
 //    of each sample's voxel cell, as one bit per cell (eq. 5); and each ray starts and stops where
 //    it can first and last meet a cell to sample, from the cells' boxes drawn into the image
 //    (common/ray_bounds.h, eq. 6); once a ray has met the object it steps sample by sample, and
-//    walks again only after a run of samples that cannot show (eq. 7).  No sample moves, so the
+//    walks again only after a run of samples that cannot show (eq. 7), four samples at a time in
+//    SSE2's lanes ("Four samples at a time", four_samples.h).  No sample moves, so the
 //    image is chapter 04's bit for bit (chapter 05's with --jitter off, for MIP with --refine-peak off);
 //  * early ray termination, as in chapter 04; for MIP, once the maximum reaches white;
 //  * threads on tiles of 32 x 32 pixels instead of rows (docs/06, "Tiles");
@@ -26,6 +27,7 @@
 #include "camera.h"
 #include "cell_max.h"
 #include "cli.h"
+#include "four_samples.h"
 #include "frame_timer.h"
 #include "grey_window.h"
 #include "image.h"
@@ -48,6 +50,7 @@ struct Settings {
     std::string skip = "leap";             // leap: cells, and leaps across empty boxes | cells | off
     std::string ray_bounds = "on";         // on: each ray only between its first and last cell to sample (eq. 6)
     std::string after_hit = "samples";     // samples: after a ray's first hit, sample by sample (eq. 7) | cells
+    std::string simd = "on";               // on: sample by sample, four at a time in SSE2 lanes | off: one at a time
     int cell_voxels = 4;                   // macro cell side, voxels (docs/06, "Cell size")
     std::string tiles = "on";              // on: threads take square tiles | off: rows, as chapter 04
     int tile_pixels = 32;                  // the tiles' side, pixels (docs/06, "Tiles")
@@ -94,15 +97,15 @@ constexpr int kWalkAgain = 16;
 // it GCC calls them and saves and restores registers around every sample (measured: 0.87 of the
 // time with it).  Inlining does not change the arithmetic, so the image stays the same.
 // [quote:skipping_loop] chapter 04's loop, over the samples of the cells that can show
-template <class Sample, class CellOf>
+// `grid` (trilinear only; or none): take the stepping's samples four at a time (four_samples.h).
+template <class Sample, class CellOf, class T>
 [[gnu::flatten]] glm::vec4 cast_ray(const RayContext& context, const VoxelRay& ray, WalkRange range, Sample&& sample,
-                                    CellOf&& cell_of, int& samples) {
+                                    CellOf&& cell_of, const VoxelGrid<T>* grid, int& samples) {
     glm::vec4 in_front(0.0f);                   // nothing in front yet
     int read = 0;                               // samples read (a local: it stays in a register)
     const MarchSamples steps(ray, context.step_mm);   // march()'s samples, by number
     // Chapter 04's loop body for sample k at p, in voxel cell `cell`: false once the ray is opaque.
-    auto add_sample = [&](int k, glm::vec3 p, const auto& cell) {
-        const float value = sample(p, cell);
+    auto add_value = [&](int k, float value) {   // sample k's value
         ++read;
         if (value < context.table->invisible_below) return true;   // transparent: nothing to add (docs/03)
         const glm::vec4 sample_rgba = k < steps.steps.full_steps ? context.table->lookup(value)
@@ -110,6 +113,7 @@ template <class Sample, class CellOf>
         in_front += (1.0f - in_front.a) * sample_rgba;   // "under" (docs/04, eq. 2)
         return in_front.a < context.opaque_alpha;        // early ray termination (docs/04, eq. 5)
     };
+    auto add_sample = [&](int k, glm::vec3 p, const auto& cell) { return add_value(k, sample(p, cell)); };
     // The walk hands over samples from k_first on (after a stretch sample by sample, from where it ended).
     int k_first = 0;
     float t_walk = range.t_begin;
@@ -132,8 +136,27 @@ template <class Sample, class CellOf>
         const int k_end = std::isfinite(range.t_end)
                               ? std::min(steps.count, int(std::max(range.t_end, 0.0f) / context.step_mm + 1.5f))
                               : steps.count;
-        int k = k_hit;
-        for (int misses = 0; k < k_end && misses < kWalkAgain; ++k) {
+        int k = k_hit, misses = 0;
+        if (grid) {   // four at a time while four full steps are left; the same tests, in the same order
+            const FourSamples<T> four(*grid, *context.voxel_cells, ray, steps.step_voxel);
+            const int k_four_end = std::min(k_end, steps.steps.full_steps) - 3;   // k + 3 a full step
+            while (k < k_four_end && misses < kWalkAgain && !opaque) {
+                alignas(16) float values[4];
+                const unsigned may_show = four.at(k, values);
+                if (may_show == 0) {                  // four misses (or as many as reach kWalkAgain)
+                    const int n = std::min(4, kWalkAgain - misses);
+                    misses += n, k += n;
+                    continue;
+                }
+                for (int lane = 0; lane < 4 && misses < kWalkAgain; ++lane, ++k) {
+                    if (!((may_show >> lane) & 1u)) { ++misses; continue; }   // eq. 5
+                    misses = 0;
+                    if (!add_value(k, values[lane])) { opaque = true; break; }
+                }
+            }
+            if (opaque) break;
+        }
+        for (; k < k_end && misses < kWalkAgain; ++k) {   // one at a time
             const glm::vec3 p = steps.position(k);
             const auto cell = cell_of(p);
             if (!context.voxel_cells->may_show(cell.index)) { ++misses; continue; }   // eq. 5, as above
@@ -235,6 +258,10 @@ int main(int argc, char** argv) {
                    std::to_string(kWalkAgain) + " in a row that cannot show (eq. 7; the image is the same); "
                    "cells: keep walking the macro cells")
         ->check(CLI::IsMember({"samples", "cells"}))->capture_default_str();
+    app.add_option("--simd", settings.simd, std::string("composite, --interp linear: on: after a ray's first hit, four samples at "
+                   "a time in SSE2's lanes (the image is the same") + (FourSamples<float>::available ? "" : "; not on this processor: one at a time") +
+                   "); off: one at a time")
+        ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
     app.add_option("--cell", settings.cell_voxels, "macro cell side, voxels")->check(CLI::Range(1, 256))->capture_default_str();
     app.add_option("--tiles", settings.tiles, "on: threads take square tiles of --tile-pixels; off: rows (chapter 04)")
         ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
@@ -295,7 +322,7 @@ int main(int argc, char** argv) {
         Image image(common.width, common.height);
         RayBounds bounds;                                        // per pixel: where to walk (eq. 6)
         std::vector<std::uint32_t> samples_per_pixel(image.rgba.size());
-        auto render_with = [&](auto&& sample, auto&& cell_of) {
+        auto render_with = [&](auto&& sample, auto&& cell_of, const auto* grid) {   // grid: four at a time, or none
             auto render_pixel = [&](int x, int y) {
                 const std::size_t i = std::size_t(y) * std::size_t(common.width) + std::size_t(x);
                 if (use_ray_bounds && !mip && bounds.misses(x, y)) {   // no cell to sample on this ray: background
@@ -313,7 +340,7 @@ int main(int argc, char** argv) {
                     const float value = cast_max(context, ray, range, sample_at, samples);
                     if (ray.length_mm > 0.0f) pixel = glm::vec4(glm::vec3(window.grey(value)), 1.0f);   // has steps
                 } else if (ray.hit) {
-                    pixel = cast_ray(context, ray, range, sample, cell_of, samples);
+                    pixel = cast_ray(context, ray, range, sample, cell_of, grid, samples);
                 }
                 image.at(x, y) = pixel;
                 samples_per_pixel[i] = std::uint32_t(samples);
@@ -330,10 +357,12 @@ int main(int argc, char** argv) {
             visit_voxels(volume, [&](const auto* voxels) {
                 const VoxelGrid grid(volume, voxels);
                 auto cell_of = [&](glm::vec3 p) { return grid.cell_in_box(p); };   // the voxel cell
+                const bool four_at_a_time = settings.simd == "on" && FourSamples<float>::available && context.step_after_hit;
                 if (settings.interpolation == "linear")
-                    render_with([&](glm::vec3 p, auto cell) { return grid.linear_in_cell(p, cell); }, cell_of);
+                    render_with([&](glm::vec3 p, auto cell) { return grid.linear_in_cell(p, cell); }, cell_of,
+                                four_at_a_time ? &grid : nullptr);
                 else
-                    render_with([&](glm::vec3 p, auto) { return grid.nearest(p); }, cell_of);
+                    render_with([&](glm::vec3 p, auto) { return grid.nearest(p); }, cell_of, decltype(&grid)(nullptr));
             });
         };
 
@@ -366,6 +395,7 @@ int main(int argc, char** argv) {
                                              {"skip", json_string(settings.skip)},
                                              {"cell_voxels", std::to_string(settings.cell_voxels)},
                                              {"tiles", json_string(settings.tiles)},
+                                             {"simd", json_string(settings.simd)},
                                              {"refine_peak", json_string(settings.refine_peak)},
                                              {"samples_without_ert", std::to_string(samples_without_ert)},
                                              {"ert_sample_ratio", std::to_string(ert_speedup)},
@@ -373,10 +403,10 @@ int main(int argc, char** argv) {
                                     .c_str());
         } else {
             std::printf("ch06: %s, %d x %d rays, step %.4g mm, --ray %s --tf %s --interp %s%s --ert %g --skip %s "
-                        "--cell %d --tiles %s: %llu samples (%llu steps: %.2fx fewer), %.1f ms -> %s\n",
+                        "--cell %d --tiles %s --simd %s: %llu samples (%llu steps: %.2fx fewer), %.1f ms -> %s\n",
                         volume.name.c_str(), common.width, common.height, step_mm, settings.ray.c_str(), tf.name.c_str(),
                         settings.interpolation.c_str(), settings.opacity_correction ? "" : " --no-opacity-correction",
-                        settings.ert_epsilon, settings.skip.c_str(), settings.cell_voxels, settings.tiles.c_str(),
+                        settings.ert_epsilon, settings.skip.c_str(), settings.cell_voxels, settings.tiles.c_str(), settings.simd.c_str(),
                         (unsigned long long)samples, (unsigned long long)samples_without_ert,
                         ert_speedup, ms, common.out.c_str());
         }

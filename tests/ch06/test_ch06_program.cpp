@@ -3,7 +3,8 @@
 //  * composite against chapter 04 and MIP (--refine-peak off) against chapter 05, on phantoms and the CT, over
 //    steps, reconstructions, views (a grazing one and one from inside the box) and cell sizes;
 //  * the same for --skip leap, cells and off, --tiles on and off, tile sides, 1 and 2 threads, with and
-//    without the ray bounds (--ray-bounds), and walking or stepping after the first hit (--after-hit);
+//    without the ray bounds (--ray-bounds), walking or stepping after the first hit (--after-hit), and
+//    stepping four samples at a time or one (--simd);
 //  * early termination stays within its bound, eps times the brightest colour;
 //  * refining MIP's peak brings it closer to the converged image and never darkens a pixel;
 //  * skipping really leaves samples out (the "samples" count), and bad options write no image.
@@ -45,6 +46,28 @@ std::vector<std::vector<std::string>> scenes() {
     };
     if (std::filesystem::exists(VR_CRANIUM_PATH))
         out.push_back({"--volume", VR_CRANIUM_PATH, "--width", "64", "--height", "64", "--azimuth", "20", "--elevation", "10"});
+    return out;
+}
+
+// The "samples" count of a --frames JSON line (-1 when there is none).
+double samples_of(const std::string& output) {
+    const std::size_t at = output.find("\"samples\": ");
+    return at == std::string::npos ? -1.0 : std::stod(output.substr(at + 11));
+}
+
+// Every scene as it is and at a step of 0.4 (unless it has its own), for one timed frame: the
+// arguments, and the step for messages ("" for the scene's own).
+std::vector<std::pair<std::vector<std::string>, std::string>> scenes_at_two_steps() {
+    std::vector<std::pair<std::vector<std::string>, std::string>> out;
+    for (const auto& scene : scenes())
+        for (const std::string step : {"", "0.4"}) {
+            auto args = with(scene, {"--frames", "1"});
+            if (!step.empty()) {
+                if (std::find(scene.begin(), scene.end(), "--step") != scene.end()) continue;   // it has its own
+                args = with(args, {"--step", step});
+            }
+            out.emplace_back(args, step);
+        }
     return out;
 }
 
@@ -128,10 +151,6 @@ TEST(Chapter06, SkippingTilesAndThreadsNeverChangeThePixels) {
 // those too (they add exactly nothing), so there only the pixels are compared, and the count can
 // only grow.
 TEST(Chapter06, SteppingAfterTheHitNeverChangesThePixels) {
-    auto samples_of = [](const std::string& output) {
-        const std::size_t at = output.find("\"samples\": ");
-        return at == std::string::npos ? -1.0 : std::stod(output.substr(at + 11));
-    };
     auto band_tf = [](const std::string& name, double lo, double hi, double outside_lo, double outside_hi) {
         const std::string path = test_output_path(name);
         std::ofstream(path) << "unit_distance_mm 1\nopacity " << outside_lo << " 0\nopacity " << lo << " 0.6\nopacity "
@@ -140,27 +159,40 @@ TEST(Chapter06, SteppingAfterTheHitNeverChangesThePixels) {
     };
     const std::string phantom_band = band_tf("band_phantom.tf", 0.26, 0.34, 0.24, 0.36);
     const std::string ct_band = band_tf("band_ct.tf", 300, 360, 290, 370);
-    for (const auto& scene : scenes())
-        for (const std::string step : {"", "0.4"}) {
-            auto args = with(scene, {"--frames", "1"});
-            if (!step.empty()) {
-                if (std::find(scene.begin(), scene.end(), "--step") != scene.end()) continue;   // it has its own
-                args = with(args, {"--step", step});
-            }
-            std::string output_cells, output_samples;
-            const Image cells = render_exr(kProgram, with(args, {"--after-hit", "cells"}), "walk", &output_cells);
-            const Image samples = render_exr(kProgram, with(args, {"--after-hit", "samples"}), "step", &output_samples);
-            EXPECT_TRUE(same_pixels(cells, samples)) << scene[1] << " step " << step;
-            EXPECT_EQ(samples_of(output_cells), samples_of(output_samples)) << scene[1] << " step " << step;
-            const std::string band = scene[1] == VR_CRANIUM_PATH ? ct_band : phantom_band;
-            std::string band_cells_output, band_samples_output;
-            const Image band_cells = render_exr(kProgram, with(args, {"--tf", band, "--after-hit", "cells"}), "band_walk",
-                                                &band_cells_output);
-            const Image band_samples = render_exr(kProgram, with(args, {"--tf", band}), "band_step", &band_samples_output);
-            EXPECT_TRUE(same_pixels(band_cells, band_samples)) << scene[1] << " band, step " << step;
-            EXPECT_GE(samples_of(band_samples_output), samples_of(band_cells_output)) << scene[1] << " band";
-            EXPECT_GT(samples_of(band_cells_output), 0.0) << scene[1] << " band: the band should show";
-        }
+    for (const auto& [args, step] : scenes_at_two_steps()) {
+        const std::string& volume = args[1];
+        std::string output_cells, output_samples;
+        const Image cells = render_exr(kProgram, with(args, {"--after-hit", "cells"}), "walk", &output_cells);
+        const Image samples = render_exr(kProgram, with(args, {"--after-hit", "samples"}), "step", &output_samples);
+        EXPECT_TRUE(same_pixels(cells, samples)) << volume << " step " << step;
+        EXPECT_EQ(samples_of(output_cells), samples_of(output_samples)) << volume << " step " << step;
+        const std::string band = volume == VR_CRANIUM_PATH ? ct_band : phantom_band;
+        std::string band_cells_output, band_samples_output;
+        const Image band_cells = render_exr(kProgram, with(args, {"--tf", band, "--after-hit", "cells"}), "band_walk",
+                                            &band_cells_output);
+        const Image band_samples = render_exr(kProgram, with(args, {"--tf", band}), "band_step", &band_samples_output);
+        EXPECT_TRUE(same_pixels(band_cells, band_samples)) << volume << " band, step " << step;
+        EXPECT_GE(samples_of(band_samples_output), samples_of(band_cells_output)) << volume << " band";
+        EXPECT_GT(samples_of(band_cells_output), 0.0) << volume << " band: the band should show";
+    }
+}
+
+// Four samples at a time (four_samples.h) computes each lane as the scalar code computes one sample,
+// and takes the same bit tests and the same samples in the same order: the image and the count of
+// samples read are those of one at a time, on every scene and at two steps (on a processor without
+// SSE2 both are one at a time and the test passes trivially; chapter 06's --help says so).  It fails
+// if a lane's position differs by a rounding (k + 0.5001 instead of k + 1/2) or if the lanes' cells
+// are read in the wrong order (both tried).
+TEST(Chapter06, FourSamplesAtATimeNeverChangeThePixels) {
+    for (const auto& [args, step] : scenes_at_two_steps()) {
+        const std::string& volume = args[1];
+        std::string output_one, output_four;
+        const Image one = render_exr(kProgram, with(args, {"--simd", "off"}), "one", &output_one);
+        const Image four = render_exr(kProgram, with(args, {"--simd", "on"}), "four", &output_four);
+        EXPECT_TRUE(same_pixels(one, four)) << volume << " step " << step;
+        EXPECT_EQ(samples_of(output_one), samples_of(output_four)) << volume << " step " << step;
+        EXPECT_GT(samples_of(output_four), 0.0) << volume;
+    }
 }
 
 // The ray bounds (eq. 6) only leave out samples the walk would skip: with and without them the
@@ -169,10 +201,6 @@ TEST(Chapter06, SteppingAfterTheHitNeverChangesThePixels) {
 // t_first can round a cell face differently and move a sample on it to the next cell: 5 of 6.5
 // million on the benchmark's MIP, docs/06; never a pixel).
 TEST(Chapter06, RayBoundsNeverChangeThePixels) {
-    auto samples_of = [](const std::string& output) {
-        const std::size_t at = output.find("\"samples\": ");
-        return at == std::string::npos ? -1.0 : std::stod(output.substr(at + 11));
-    };
     // (--skip cells with the bounds is compared with --skip off, which has none, above.)
     for (const auto& scene : scenes())
         for (const std::string ray : {"composite", "max"}) {

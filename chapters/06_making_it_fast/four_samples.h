@@ -1,0 +1,91 @@
+// Four samples of one ray at once, one per lane of SSE2's 4-float registers (docs/06_making_it_fast.md,
+// "Four samples at a time").
+//
+// Sample by sample (eq. 7), a ray's samples k .. k + 3 do not depend on each other until they are
+// composited: their positions, voxel cells, bits (eq. 5) and trilinear values can be computed side
+// by side.  Each lane does exactly what VoxelGrid::cell_in_box and linear_in_cell (common/sampler.h)
+// do for one sample, the same operations in the same order, so its value is the scalar code's bit
+// for bit; only the compositing, which needs what lies in front, stays one sample at a time.
+// The voxels are still read one by one (SSE2 has no gather): what the lanes share is the
+// arithmetic around them.  Where SSE2 is missing (other processors than x86-64) `available` is
+// false and chapter 06 takes one sample at a time.
+#pragma once
+
+#include <cstddef>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include <glm/glm.hpp>
+
+#include "cell_max.h"
+#include "ray_march.h"
+#include "sampler.h"
+
+template <class T>
+struct FourSamples {
+#if defined(__SSE2__)
+    static constexpr bool available = true;
+
+    const VoxelGrid<T>& grid;
+    const VisibleCellBits& bits;
+    __m128 entry_x, entry_y, entry_z;   // the ray's entry point, voxels, in all four lanes
+    __m128 step_x, step_y, step_z;      // one full step, voxels
+    __m128 last_x, last_y, last_z;      // the last cell's lower corner, as float
+
+    FourSamples(const VoxelGrid<T>& voxel_grid, const VisibleCellBits& cell_bits, const VoxelRay& ray, glm::vec3 step_voxel)
+        : grid(voxel_grid), bits(cell_bits),
+          entry_x(_mm_set1_ps(ray.entry_voxel.x)), entry_y(_mm_set1_ps(ray.entry_voxel.y)), entry_z(_mm_set1_ps(ray.entry_voxel.z)),
+          step_x(_mm_set1_ps(step_voxel.x)), step_y(_mm_set1_ps(step_voxel.y)), step_z(_mm_set1_ps(step_voxel.z)),
+          last_x(_mm_set1_ps(float(voxel_grid.last_cell.x))), last_y(_mm_set1_ps(float(voxel_grid.last_cell.y))),
+          last_z(_mm_set1_ps(float(voxel_grid.last_cell.z))) {}
+
+    // Full steps k .. k + 3 (all before the residual step): bit l of the result says whether sample
+    // k + l's voxel cell may show (eq. 5); when any may, values[0..3] get all four trilinear values.
+    unsigned at(int k, float values[4]) const {
+        // [quote:four_samples] four samples' positions, cells, bits and trilinear values, one per lane
+        // Positions, as MarchSamples::position: entry + (k + 1/2) step, k + 1/2 exact in float.
+        const __m128 k_half = _mm_add_ps(_mm_cvtepi32_ps(_mm_setr_epi32(k, k + 1, k + 2, k + 3)), _mm_set1_ps(0.5f));
+        const __m128 p_x = _mm_add_ps(entry_x, _mm_mul_ps(k_half, step_x));
+        const __m128 p_y = _mm_add_ps(entry_y, _mm_mul_ps(k_half, step_y));
+        const __m128 p_z = _mm_add_ps(entry_z, _mm_mul_ps(k_half, step_z));
+        // The cells, as cell_in_box: min(int(p), last) is int(min(p, last)) for p > -1.
+        const __m128i i = _mm_cvttps_epi32(_mm_min_ps(p_x, last_x));
+        const __m128i j = _mm_cvttps_epi32(_mm_min_ps(p_y, last_y));
+        const __m128i k_cell = _mm_cvttps_epi32(_mm_min_ps(p_z, last_z));
+        alignas(16) int lane_i[4], lane_j[4], lane_k[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(lane_i), i);
+        _mm_store_si128(reinterpret_cast<__m128i*>(lane_j), j);
+        _mm_store_si128(reinterpret_cast<__m128i*>(lane_k), k_cell);
+        std::ptrdiff_t index[4];
+        unsigned may_show = 0;
+        for (int lane = 0; lane < 4; ++lane) {
+            index[lane] = lane_i[lane] + lane_j[lane] * grid.stride_y + lane_k[lane] * grid.stride_z;
+            may_show |= unsigned(bits.may_show(index[lane])) << lane;
+        }
+        if (may_show == 0) return 0;   // none can show: no voxel read
+        // The weights and the seven lerps, as linear_in_cell, four at a time.
+        const __m128 f_x = _mm_sub_ps(p_x, _mm_cvtepi32_ps(i));
+        const __m128 f_y = _mm_sub_ps(p_y, _mm_cvtepi32_ps(j));
+        const __m128 f_z = _mm_sub_ps(p_z, _mm_cvtepi32_ps(k_cell));
+        const T* v = grid.voxels;
+        auto corner = [&](std::ptrdiff_t d) {   // the corner at offset d of each lane's cell
+            return _mm_setr_ps(float(v[index[0] + d]), float(v[index[1] + d]), float(v[index[2] + d]), float(v[index[3] + d]));
+        };
+        auto lerp = [](__m128 a, __m128 b, __m128 f) { return _mm_add_ps(a, _mm_mul_ps(f, _mm_sub_ps(b, a))); };
+        const std::ptrdiff_t dx = grid.corner_offset.x, dy = grid.corner_offset.y, dz = grid.corner_offset.z;
+        const __m128 c00 = lerp(corner(0), corner(dx), f_x);
+        const __m128 c10 = lerp(corner(dy), corner(dy + dx), f_x);
+        const __m128 c01 = lerp(corner(dz), corner(dz + dx), f_x);
+        const __m128 c11 = lerp(corner(dz + dy), corner(dz + dy + dx), f_x);
+        _mm_storeu_ps(values, lerp(lerp(c00, c10, f_y), lerp(c01, c11, f_y), f_z));
+        return may_show;
+        // [/quote:four_samples]
+    }
+#else
+    static constexpr bool available = false;
+    FourSamples(const VoxelGrid<T>&, const VisibleCellBits&, const VoxelRay&, glm::vec3) {}
+    unsigned at(int, float*) const { return 0; }
+#endif
+};
