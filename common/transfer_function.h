@@ -88,6 +88,10 @@ struct TransferTable {
         return glm::vec4(glm::vec3(entry) * (alpha / entry.a), alpha);
     }
 
+    // lookup()'s two constants, for code that looks up several values at once (chapter 06's four_samples.h).
+    float index_scale() const { return index_scale_; }
+    float last_index() const { return last_; }
+
 private:
     float index_scale_ = 0.0f;   // (N - 1) / (value_hi - value_lo)
     float last_ = 0.0f;          // N - 1

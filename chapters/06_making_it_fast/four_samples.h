@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstddef>
+#include <type_traits>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -22,6 +23,7 @@
 #include "cell_max.h"
 #include "ray_march.h"
 #include "sampler.h"
+#include "transfer_function.h"
 
 template <class T>
 struct FourSamples {
@@ -71,7 +73,10 @@ struct FourSamples {
         const __m128 f_z = _mm_sub_ps(p_z, _mm_cvtepi32_ps(k_cell));
         const T* v = grid.voxels;
         auto corner = [&](std::ptrdiff_t d) {   // the corner at offset d of each lane's cell
-            return _mm_setr_ps(float(v[index[0] + d]), float(v[index[1] + d]), float(v[index[2] + d]), float(v[index[3] + d]));
+            if constexpr (std::is_integral_v<T>)   // 8- and 16-bit voxels: exact as int, then one conversion for four
+                return _mm_cvtepi32_ps(_mm_setr_epi32(int(v[index[0] + d]), int(v[index[1] + d]), int(v[index[2] + d]), int(v[index[3] + d])));
+            else
+                return _mm_setr_ps(float(v[index[0] + d]), float(v[index[1] + d]), float(v[index[2] + d]), float(v[index[3] + d]));
         };
         auto lerp = [](__m128 a, __m128 b, __m128 f) { return _mm_add_ps(a, _mm_mul_ps(f, _mm_sub_ps(b, a))); };
         const std::ptrdiff_t dx = grid.corner_offset.x, dy = grid.corner_offset.y, dz = grid.corner_offset.z;
@@ -83,9 +88,59 @@ struct FourSamples {
         return may_show;
         // [/quote:four_samples]
     }
+
+    // The table's entries for the four values, as TransferTable::lookup gives each (the same
+    // operations in the same order, each lane's in its own register).  Where a lane is not to be
+    // composited (its bit is 0, or its value is transparent) its entry is (0, 0, 0, 0), which
+    // compositing adds exactly: in_front + (1 - a) * 0 is in_front, bit for bit.
+    // [quote:four_lookups] the four lanes' table entries, side by side
+    void lookup(const TransferTable& table, const float values[4], unsigned may_show, glm::vec4 rgba[4]) const {
+        const __m128 value = _mm_loadu_ps(values);
+        const unsigned shows = may_show & unsigned(_mm_movemask_ps(_mm_cmpnlt_ps(value, _mm_set1_ps(table.invisible_below))));
+        // u = (value - lo) (N - 1) / (hi - lo), clamped to [0, N - 1]; entry i = int(u), i + 1 (or i at the end), weight u - i.
+        const __m128 u = _mm_mul_ps(_mm_sub_ps(value, _mm_set1_ps(table.value_lo)), _mm_set1_ps(table.index_scale()));
+        const __m128 clamped = _mm_max_ps(_mm_min_ps(u, _mm_set1_ps(table.last_index())), _mm_setzero_ps());
+        const __m128i entry = _mm_cvttps_epi32(clamped);
+        alignas(16) int lane_entry[4];
+        alignas(16) float lane_f[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(lane_entry), entry);
+        _mm_store_ps(lane_f, _mm_sub_ps(clamped, _mm_cvtepi32_ps(entry)));
+        const int entries = int(table.rgba.size());
+        for (int lane = 0; lane < 4; ++lane) {
+            const int i = lane_entry[lane], j = i + 1 < entries ? i + 1 : i;
+            const __m128 e_i = _mm_loadu_ps(&table.rgba[std::size_t(i)].x), e_j = _mm_loadu_ps(&table.rgba[std::size_t(j)].x);
+            const __m128 lerped = _mm_add_ps(e_i, _mm_mul_ps(_mm_set1_ps(lane_f[lane]), _mm_sub_ps(e_j, e_i)));
+            const __m128 keep = _mm_castsi128_ps(_mm_set1_epi32(-int((shows >> lane) & 1u)));   // all ones, or zero
+            _mm_storeu_ps(&rgba[lane].x, _mm_and_ps(lerped, keep));
+        }
+    }
+
+    // Chapter 04's loop body for the four lanes, in order: each is composited under in_front with
+    // its entry from lookup() (zero where it is not to be), and counted as a miss where its cell
+    // cannot show, as one sample at a time does, without a branch per lane.  Stops after the lane
+    // that makes the ray opaque (returns false) or once `misses` reaches walk_again; k moves past
+    // each lane taken.
+    bool composite(const glm::vec4 rgba[4], unsigned may_show, float opaque_alpha, int walk_again,
+                   glm::vec4& in_front, int& k, int& misses, int& read) const {
+        __m128 front = _mm_loadu_ps(&in_front.x);
+        auto alpha = [](__m128 c) { return _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3)); };   // (a, a, a, a)
+        bool opaque = false;
+        for (int lane = 0; lane < 4 && misses < walk_again; ++lane, ++k) {
+            const unsigned may = (may_show >> lane) & 1u;
+            misses = (misses + 1) & -int(may ^ 1u);   // 0 after a sample that may show (eq. 5)
+            read += int(may);
+            front = _mm_add_ps(front, _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(1.0f), alpha(front)), _mm_loadu_ps(&rgba[lane].x)));   // "under"
+            if (!(_mm_cvtss_f32(alpha(front)) < opaque_alpha)) { opaque = true; break; }   // early ray termination
+        }
+        _mm_storeu_ps(&in_front.x, front);
+        return !opaque;
+    }
+    // [/quote:four_lookups]
 #else
     static constexpr bool available = false;
     FourSamples(const VoxelGrid<T>&, const VisibleCellBits&, const VoxelRay&, glm::vec3) {}
     unsigned at(int, float*) const { return 0; }
+    void lookup(const TransferTable&, const float*, unsigned, glm::vec4*) const {}
+    bool composite(const glm::vec4*, unsigned, float, int, glm::vec4&, int&, int&, int&) const { return true; }
 #endif
 };

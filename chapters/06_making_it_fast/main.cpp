@@ -148,11 +148,9 @@ template <class Sample, class CellOf, class T>
                     misses += n, k += n;
                     continue;
                 }
-                for (int lane = 0; lane < 4 && misses < kWalkAgain; ++lane, ++k) {
-                    if (!((may_show >> lane) & 1u)) { ++misses; continue; }   // eq. 5
-                    misses = 0;
-                    if (!add_value(k, values[lane])) { opaque = true; break; }
-                }
+                glm::vec4 rgba[4];                    // zero where a lane is not composited
+                four.lookup(*context.table, values, may_show, rgba);
+                opaque = !four.composite(rgba, may_show, context.opaque_alpha, kWalkAgain, in_front, k, misses, read);
             }
             if (opaque) break;
         }
