@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,7 @@ struct Settings {
     float ert_epsilon = 1.0f / 512.0f;     // stop at A' >= 1 - epsilon; 0: never (docs/04, eq. 5)
     bool skip_invisible = true;            // --no-skip: interpolate every sample (docs/04, eq. 6)
     std::string jitter = "on";             // on: per-pixel sample offset (eq. 1) | off: chapter 04's
+    float start_offset = 0.5f;             // --jitter off: each step's sample at this fraction of it
     bool shade = false;                    // --shade: headlight Blinn-Phong (eq. 4)
     bool preintegrate = false;             // --preintegrate: 2D pre-integrated table (eq. 5-6)
     float gradient_floor = 1e-3f;          // no shading below this |gradient|: value range per voxel
@@ -149,6 +151,10 @@ int main(int argc, char** argv) {
                    "on: move each ray's samples by an offset hashed from its pixel (no wood grain; the "
                    "same image every run); off: chapter 04's samples exactly")
         ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
+    app.add_option("--start-offset", settings.start_offset,
+                   "with --jitter off: each step's sample at this fraction of the step, the same for every ray "
+                   "(default 0.5: chapter 04's midpoints; 0 or 1: the steps' ends, a first-order rule; for comparison)")
+        ->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
     app.add_flag("--shade", settings.shade, "light each sample by Blinn-Phong with a headlight (composite)");
     app.add_flag("--preintegrate", settings.preintegrate,
                  "classify segments between samples by a pre-integrated 2D table (composite)");
@@ -158,6 +164,8 @@ int main(int argc, char** argv) {
 
     return run_chapter(app, argc, argv, [&] {
         const CommonOptions& common = settings.common;
+        if (settings.jitter == "on" && app.count("--start-offset") > 0)
+            throw std::invalid_argument("--start-offset needs --jitter off (jitter gives every ray its own offset)");
 
         // ---- the volume, the transfer function and the step ------------------------------------
         const Volume volume = open_volume(common.volume);
@@ -203,7 +211,7 @@ int main(int argc, char** argv) {
                     const VoxelRay ray = voxel_ray(volume, world_ray);   // entry, direction, length
                     glm::vec4 pixel(0.0f);                               // background: black
                     int samples = 0;
-                    const float offset = settings.jitter == "on" ? pixel_jitter(x, y) : 0.5f;   // eq. 1
+                    const float offset = settings.jitter == "on" ? pixel_jitter(x, y) : settings.start_offset;   // eq. 1
                     if (ray.hit && mip) {
                         const float value = cast_max(ray, step_mm, offset, sample, samples);
                         if (samples > 0) pixel = glm::vec4(glm::vec3(window.grey(value)), 1.0f);
@@ -258,6 +266,7 @@ int main(int argc, char** argv) {
                                              {"ert_epsilon", std::to_string(settings.ert_epsilon)},
                                              {"ray", json_string(settings.ray)},
                                              {"jitter", json_string(settings.jitter)},
+                                             {"start_offset", settings.jitter == "on" ? "null" : std::to_string(settings.start_offset)},
                                              {"shade", settings.shade ? "true" : "false"},
                                              {"preintegrate", settings.preintegrate ? "true" : "false"},
                                              {"samples_without_ert", std::to_string(samples_without_ert)},
@@ -265,11 +274,15 @@ int main(int argc, char** argv) {
                                              {"msamples_per_s", std::to_string(1e-3 * double(samples) / ms_per_frame)}})
                                     .c_str());
         } else {
-            std::printf("ch05: %s, %d x %d rays, step %.4g mm, --ray %s --tf %s --interp %s%s --ert %g --jitter %s%s%s: "
+            char offset_text[40] = "";
+            if (settings.jitter == "off") std::snprintf(offset_text, sizeof offset_text, " --start-offset %g", settings.start_offset);
+            std::printf("ch05: %s, %d x %d rays, step %.4g mm, --ray %s --tf %s --interp %s%s --ert %g --jitter %s%s%s%s: "
                         "%llu samples (%llu without termination: %.2fx fewer), %.1f ms -> %s\n",
                         volume.name.c_str(), common.width, common.height, step_mm, settings.ray.c_str(), tf.name.c_str(),
                         settings.interpolation.c_str(), settings.opacity_correction ? "" : " --no-opacity-correction",
-                        settings.ert_epsilon, settings.jitter.c_str(), settings.shade ? " --shade" : "",
+                        settings.ert_epsilon, settings.jitter.c_str(),
+                        offset_text,
+                        settings.shade ? " --shade" : "",
                         settings.preintegrate ? " --preintegrate" : "",
                         (unsigned long long)samples, (unsigned long long)samples_without_ert,
                         ert_speedup, ms, common.out.c_str());

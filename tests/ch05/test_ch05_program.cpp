@@ -1,6 +1,8 @@
 // Chapter 05 (docs/05_making_it_right.md): the program against chapter 04 and the ground truth.
 //
 //  * --jitter off is chapter 04 bit for bit (the offset 0.5 is chapter 04's midpoint);
+//  * with --start-offset 0.5 still; and the midpoints converge as the step squared, where
+//    samples at the steps' ends (--start-offset 0) converge only as the step;
 //  * with jitter the image is the same for any thread count and every run (a pixel hash);
 //  * pre-integration at a big step stays close to the exact emission-absorption of a box
 //    transfer function on a linear ramp, where post-classification misses the box;
@@ -50,6 +52,45 @@ TEST(Chapter05, JitterOffIsChapter04BitForBit) {
             EXPECT_TRUE(same_pixels(render_exr(kChapter04, args, "ch04"), render_exr(kProgram, with, "ch05")))
                 << volume << " step " << step;
         }
+}
+
+TEST(Chapter05, MidpointsConvergeAsTheStepSquaredTheStepsEndsAsTheStep) {
+    // ramp:64 rises from 0 to 1 along x over 200 mm.  Opacity per mm and colour rise with the
+    // value, so along a ray down x the emission and the transmittance change smoothly: the
+    // sampled sum converges to the integral as step^2 with each step's sample at its midpoint
+    // (accuracy.md section 3: the midpoint rule) and only as step at one end (a Riemann sum).
+    const std::string tf = test_output_path("smooth.tf");
+    std::ofstream(tf) << "unit_distance_mm 1\nopacity 0 0\nopacity 1 0.02\ncolour 0 0 0 0\ncolour 1 1 1 1\n";
+    const std::vector<std::string> view = {"--volume", "ramp:64", "--tf", tf, "--width", "24", "--height", "24",
+                                           "--azimuth", "90", "--elevation", "0", "--fov", "10", "--ert", "0",
+                                           "--jitter", "off"};
+    auto render = [&](const std::string& step, const std::string& offset) {
+        auto args = view;
+        args.insert(args.end(), {"--step", step, "--start-offset", offset});
+        return render_exr(kProgram, args, "smooth");
+    };
+    const Image reference = render("0.05", "0.5");
+    auto red_error = [&](const Image& image) {   // the largest over the central pixels
+        double worst = 0.0;
+        for (int y = 6; y < 18; ++y)
+            for (int x = 6; x < 18; ++x) worst = std::max(worst, double(std::fabs(image.at(x, y).r - reference.at(x, y).r)));
+        return worst;
+    };
+    const double mid8 = red_error(render("8", "0.5")), mid4 = red_error(render("4", "0.5"));
+    const double end8 = red_error(render("8", "0")), end4 = red_error(render("4", "0"));
+    std::printf("[ch05] smooth ramp, red error at 8 and 4 mm: midpoints %.2e %.2e (ratio %.2f), "
+                "steps' ends %.2e %.2e (ratio %.2f)\n", mid8, mid4, mid8 / mid4, end8, end4, end8 / end4);
+    EXPECT_GT(mid8 / mid4, 3.0) << "midpoints: halving the step should quarter the error";
+    EXPECT_GT(end8 / end4, 1.5) << "steps' ends: halving the step should halve the error";
+    EXPECT_LT(end8 / end4, 2.8) << "steps' ends: first order, not second";
+    EXPECT_LT(10.0 * mid4, end4) << "at 4 mm the midpoints are far closer than the steps' ends";
+    auto half = view;
+    half.insert(half.end(), {"--step", "3.1", "--start-offset", "0.5"});
+    auto off = view;
+    off.insert(off.end(), {"--step", "3.1"});
+    EXPECT_TRUE(same_pixels(render_exr(kProgram, half, "half"), render_exr(kProgram, off, "off")))
+        << "--start-offset 0.5 is --jitter off's default, chapter 04's midpoints";
+    std::filesystem::remove(tf);
 }
 
 TEST(Chapter05, JitterIsTheSameForAnyThreadCountAndRun) {
@@ -112,7 +153,9 @@ TEST(Chapter05, BadOptionsWriteNoImage) {
     const std::string out = test_output_path("bad.png");
     for (const std::vector<std::string>& bad : {std::vector<std::string>{"--jitter", "maybe"},
                                                std::vector<std::string>{"--ray", "max", "--window", "5,1"},
-                                               std::vector<std::string>{"--ray", "min"}}) {
+                                               std::vector<std::string>{"--ray", "min"},
+                                               std::vector<std::string>{"--start-offset", "0.2"},
+                                               std::vector<std::string>{"--jitter", "off", "--start-offset", "1.5"}}) {
         auto args = small_view({"--volume", "sphere:16", "--out", out});
         args.insert(args.end(), bad.begin(), bad.end());
         const ProgramResult result = run_program(kProgram, args);
