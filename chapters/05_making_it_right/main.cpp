@@ -9,6 +9,8 @@
 //    for every pair of values, so a big step no longer misses thin features (docs/05, eq. 5-6;
 //    common/preintegration.h).
 // And chapter 02's maximum intensity projection (--ray max), jittered too.
+// With --jitter off, --start-offset puts every ray's samples at one fraction of their steps
+// (0.5: chapter 04's midpoints; for comparison, docs/05 "Where in its step the sample sits").
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
