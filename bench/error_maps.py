@@ -2,12 +2,15 @@
 """Where each renderer's error is: its benchmark frame and its difference from its own converged image.
 
   /usr/bin/python3 bench/error_maps.py --row ch06-composite --step 1 --view 2 \\
-      [--work build/bench-work] [--gain 8] [--out docs/images/error_maps_ch06_s1_v2.png]
+      [--work build/bench-work] [--gain 8] [--crop X0,Y0,X1,Y1] [--out docs/images/error_maps_ch06_s1_v2.png]
 
 Reads the images that `bench/compare_vtk.py --accuracy` leaves in --work (ROW_sSTEP_vVIEW_ours.png,
 ROW_vVIEW_ref_ours.png and the same for vtk) and draws, for ours and for VTK, the frame beside
 |frame - converged| (the largest of R, G, B, times --gain, so that 1/--gain is white).  The RMSE
-printed in each title is compare_vtk's (RGB, 0..1, 8-bit PNGs).  Run compare_vtk first.
+printed in each title is compare_vtk's (RGB, 0..1, 8-bit PNGs).  With --crop, two more panels per
+renderer show that box of pixels (x from X0 up to X1, y from Y0 up to Y1, y down from the top) enlarged:
+the frame, brighter by --crop-gain, and its error, and the title says what share of the renderer's
+squared error lies inside the box.  Run compare_vtk first.
 """
 import argparse
 import os
@@ -20,6 +23,7 @@ import compare_vtk  # noqa: E402  (PNG reading, the error measure)
 
 import matplotlib  # noqa: E402
 matplotlib.use("Agg")
+import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402  (after choosing the Agg backend)
 
 REPO = compare_vtk.REPO
@@ -38,9 +42,20 @@ def main(argv):
     p.add_argument("--view", type=int, default=0)
     p.add_argument("--work", default=os.path.join(REPO, "build", "bench-work"))
     p.add_argument("--gain", type=float, default=8.0, help="error scale: an error of 1/GAIN is white (8)")
+    p.add_argument("--crop", default=None, help="X0,Y0,X1,Y1: also show this box of pixels enlarged")
+    p.add_argument("--crop-gain", type=float, default=3.0, help="brightness of the enlarged frame (3)")
     p.add_argument("--out", default=None, help="PNG to write (default docs/images/error_maps_ROW_sSTEP_vVIEW.png)")
     args = p.parse_args(argv)
     out = args.out or os.path.join(REPO, "docs", "images", "error_maps_%s_s%s_v%d.png" % (args.row, args.step, args.view))
+    crop = None
+    if args.crop:
+        try:
+            crop = [int(v) for v in args.crop.split(",")]
+        except ValueError:
+            crop = []
+        if len(crop) != 4 or crop[0] < 0 or crop[1] < 0 or crop[2] <= crop[0] or crop[3] <= crop[1]:
+            sys.exit("error_maps.py: --crop %s: give X0,Y0,X1,Y1 in pixels with 0 <= X0 < X1 and 0 <= Y0 < Y1"
+                     % args.crop)
     panels = []
     for who, name in (("ours", "ours"), ("vtk", "VTK 9.1")):
         frame = os.path.join(args.work, "%s_s%s_v%d_%s.png" % (args.row, args.step, args.view, who))
@@ -51,18 +66,32 @@ def main(argv):
                          "step and view first" % path)
         rmse, worst = compare_vtk.rgb_error(frame, ref)
         a, b = rgb(frame), rgb(ref)
-        panels.append((name, a, numpy.clip(numpy.abs(a - b).max(axis=2) * args.gain, 0.0, 1.0), rmse, worst))
-    figure, axes = plt.subplots(2, 2, figsize=(9, 9))
-    for row, (name, frame, error, rmse, worst) in enumerate(panels):
+        if crop and (crop[2] > a.shape[1] or crop[3] > a.shape[0]):
+            sys.exit("error_maps.py: --crop %s reaches outside %s (%d x %d)" % (args.crop, frame, a.shape[1], a.shape[0]))
+        squared = ((a - b) ** 2).sum(axis=2)
+        share = squared[crop[1]:crop[3], crop[0]:crop[2]].sum() / max(squared.sum(), 1e-30) if crop else None
+        panels.append((name, a, numpy.clip(numpy.abs(a - b).max(axis=2) * args.gain, 0.0, 1.0), rmse, worst, share))
+    columns = 4 if crop else 2
+    figure, axes = plt.subplots(2, columns, figsize=(4.5 * columns, 9))
+    for row, (name, frame, error, rmse, worst, share) in enumerate(panels):
         axes[row][0].imshow(frame)
         axes[row][0].set_title("%s: step %s mm, view %d" % (name, args.step, args.view))
         axes[row][1].imshow(error, cmap="gray", vmin=0.0, vmax=1.0)
         axes[row][1].set_title("|frame - own converged| x %g\nRMSE %.4f, max %.3f" % (args.gain, rmse, worst))
+        if crop:
+            x0, y0, x1, y1 = crop
+            for axis in axes[row][:2]:
+                axis.add_patch(matplotlib.patches.Rectangle((x0 - 0.5, y0 - 0.5), x1 - x0, y1 - y0,
+                                                            fill=False, edgecolor="cyan", linewidth=1))
+            axes[row][2].imshow(numpy.clip(frame[y0:y1, x0:x1] * args.crop_gain, 0.0, 1.0), interpolation="nearest")
+            axes[row][2].set_title("the box, frame x %g" % args.crop_gain)
+            axes[row][3].imshow(error[y0:y1, x0:x1], cmap="gray", vmin=0.0, vmax=1.0, interpolation="nearest")
+            axes[row][3].set_title("the box, error x %g\n%.0f %% of the squared error" % (args.gain, 100.0 * share))
         for axis in axes[row]:
             axis.set_xticks([])
             axis.set_yticks([])
     figure.suptitle("%s: where the error is (white: %.3f or more)" % (args.row, 1.0 / args.gain))
-    figure.tight_layout()
+    figure.tight_layout(rect=(0.0, 0.0, 1.0, 0.97))   # room for the title above
     os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
     figure.savefig(out, dpi=80)
     print("error_maps.py: wrote %s (ours RMSE %.4f, VTK RMSE %.4f)" % (out, panels[0][3], panels[1][3]))
