@@ -59,7 +59,7 @@ TEST(Chapter05, MidpointsConvergeAsTheStepSquaredTheStepsEndsAsTheStep) {
     // value, so along a ray down x the emission and the transmittance change smoothly: the
     // sampled sum converges to the integral as step^2 with each step's sample at its midpoint
     // (accuracy.md section 3: the midpoint rule) and only as step at one end (a Riemann sum).
-    const std::string tf = test_output_path("smooth.tf");
+    const std::string tf = test_output_path("midpoints_smooth.tf");
     std::ofstream(tf) << "unit_distance_mm 1\nopacity 0 0\nopacity 1 0.02\ncolour 0 0 0 0\ncolour 1 1 1 1\n";
     const std::vector<std::string> view = {"--volume", "ramp:64", "--tf", tf, "--width", "24", "--height", "24",
                                            "--azimuth", "90", "--elevation", "0", "--fov", "10", "--ert", "0",
@@ -67,7 +67,7 @@ TEST(Chapter05, MidpointsConvergeAsTheStepSquaredTheStepsEndsAsTheStep) {
     auto render = [&](const std::string& step, const std::string& offset) {
         auto args = view;
         args.insert(args.end(), {"--step", step, "--start-offset", offset});
-        return render_exr(kProgram, args, "smooth");
+        return render_exr(kProgram, args, "midpoints_" + step + "_" + offset);
     };
     const Image reference = render("0.05", "0.5");
     auto red_error = [&](const Image& image) {   // the largest over the central pixels
@@ -88,7 +88,7 @@ TEST(Chapter05, MidpointsConvergeAsTheStepSquaredTheStepsEndsAsTheStep) {
     half.insert(half.end(), {"--step", "3.1", "--start-offset", "0.5"});
     auto off = view;
     off.insert(off.end(), {"--step", "3.1"});
-    EXPECT_TRUE(same_pixels(render_exr(kProgram, half, "half"), render_exr(kProgram, off, "off")))
+    EXPECT_TRUE(same_pixels(render_exr(kProgram, half, "midpoints_half"), render_exr(kProgram, off, "midpoints_jitter_off")))
         << "--start-offset 0.5 is --jitter off's default, chapter 04's midpoints";
     std::filesystem::remove(tf);
 }
