@@ -49,6 +49,10 @@ HALF_SPACING_MM = 0.4785156   # half the CT's smallest voxel spacing (0.9570312 
 # interpolation details, VTK's fixed-point arithmetic and its early termination).
 REFS_AGREE_RMSE = 0.05
 INSTALL_HINT = "apt-get install python3-vtk9 xvfb"
+VTK_RAW_IMAGE = os.path.join(REPO, "bench", "vtk_raw_image.py")
+# Above this RMSE our model of VTK's display (vtk_display) does not reproduce VTK's own picture
+# from its ray-cast image, and the like-for-like columns are not to be trusted (it is 0.0001).
+DISPLAY_MODEL_RMSE = 0.001
 
 
 # ---- the scene table ---------------------------------------------------------------------------
@@ -296,9 +300,14 @@ def ours_cmd(args, program, row, step, view, frames, out, extra=()):
     return cmd
 
 
-def vtk_cmd(args, row, step, view, frames, out, warmup=None):
+def vtk_cmd(args, row, step, view, frames, out, warmup=None, raw_out=None):
+    """VTK's peer; with raw_out, through bench/vtk_raw_image.py, which also keeps the fixed-point
+    mapper's ray-cast image as it was before VTK's display resampled it (docs/06)."""
     azimuth, elevation = view
-    cmd = [args.vtk_python, args.vtk_peer, "--input", args.vtk_volume, "--mapper", row.vtk_mapper,
+    peer = [args.vtk_peer]
+    if raw_out:
+        peer = [VTK_RAW_IMAGE, "--peer", args.vtk_peer, "--raw-out", raw_out]
+    cmd = [args.vtk_python] + peer + ["--input", args.vtk_volume, "--mapper", row.vtk_mapper,
            "--mode", row.vtk_mode, "--sample-distance", repr(step), "--width", str(args.width),
            "--height", str(args.height), "--azimuth", repr(azimuth), "--elevation", repr(elevation),
            "--frames", str(frames)]
@@ -468,7 +477,9 @@ def measure(args, emit):
                           "cmd": shlex.join(cmd), "result": ours_last})
                 if use_vtk:
                     out = os.path.join(args.work, tag + "_vtk.png") if last else None
-                    cmd = vtk_cmd(args, row, step, view, args.frames, out)
+                    raw = (os.path.join(args.work, tag + "_vtkraw.png")
+                           if last and keeps_raw_image(args, row) else None)
+                    cmd = vtk_cmd(args, row, step, view, args.frames, out, raw_out=raw)
                     vtk_last = run_json(cmd, args.timeout)
                     vtk_rounds.append(vtk_last["median_ms"])
                     emit({"kind": "run", "who": "vtk", "row": row.name, "step_mm": step,
@@ -535,12 +546,15 @@ def accuracy(args, row, program, view, index, tag, references, emit):
               file=sys.stderr)
         emit({"kind": "reference", "who": "ours", "row": row.name, "view": index,
               "cmd": shlex.join(cmd), "result": run_json(cmd, args.timeout)})
-        cmd = vtk_cmd(args, row, args.ref_step, view, 1, vtk_ref, warmup=1)
+        vtk_ref_raw = ref_tag + "_vtkraw.png" if keeps_raw_image(args, row) else None
+        cmd = vtk_cmd(args, row, args.ref_step, view, 1, vtk_ref, warmup=1,
+                      raw_out=vtk_ref_raw and os.path.join(args.work, vtk_ref_raw))
         print("compare_vtk: converged image, vtk: sample distance %g mm" % args.ref_step,
               file=sys.stderr)
         emit({"kind": "reference", "who": "vtk", "row": row.name, "view": index,
               "cmd": shlex.join(cmd), "result": run_json(cmd, args.timeout)})
-        references[key] = {"ours": ours_ref, "vtk": vtk_ref, "ert_off": bool(extra)}
+        references[key] = {"ours": ours_ref, "vtk": vtk_ref, "ert_off": bool(extra),
+                           "vtk_raw": vtk_ref_raw and os.path.join(args.work, vtk_ref_raw)}
     ref = references[key]
     ours_rmse, ours_max = rgb_error(os.path.join(args.work, tag + "_ours.png"), ref["ours"])
     vtk_rmse, vtk_max = rgb_error(os.path.join(args.work, tag + "_vtk.png"), ref["vtk"])
@@ -550,11 +564,107 @@ def accuracy(args, row, program, view, index, tag, references, emit):
               "a scene mismatch or a broken reference; look at %s and %s" % (
                   row.name, index, cross_rmse, REFS_AGREE_RMSE, ref["ours"], ref["vtk"]),
               file=sys.stderr)
-    return {"ref_step_mm": args.ref_step, "ours_ref_ert_off": ref["ert_off"],
-            "ours_rmse": ours_rmse, "ours_max_err": ours_max,
-            "vtk_rmse": vtk_rmse, "vtk_max_err": vtk_max,
-            "refs_rmse": cross_rmse, "refs_max_err": cross_max,
-            "accuracy_pass": ours_rmse <= vtk_rmse}
+    out = {"ref_step_mm": args.ref_step, "ours_ref_ert_off": ref["ert_off"],
+           "ours_rmse": ours_rmse, "ours_max_err": ours_max,
+           "vtk_rmse": vtk_rmse, "vtk_max_err": vtk_max,
+           "refs_rmse": cross_rmse, "refs_max_err": cross_max,
+           "accuracy_pass": ours_rmse <= vtk_rmse}
+    if ref.get("vtk_raw"):
+        out.update(like_for_like(args, tag, ref))
+        # Like for like: our picture against VTK's ray-cast image (neither resampled), and ours
+        # through VTK's display against VTK's picture (both resampled alike).
+        out["accuracy_pass_like_for_like"] = (ours_rmse <= out["vtk_raw_rmse"]
+                                              and out["ours_vtk_display_rmse"] <= vtk_rmse)
+    return out
+
+
+def keeps_raw_image(args, row):
+    """The accuracy runs of VTK's fixed-point (CPU) mapper keep its ray-cast image (numpy needed)."""
+    return args.accuracy and row.vtk_mapper == "cpu" and numpy is not None
+
+
+# ---- VTK's display step, and the errors like for like (docs/06) --------------------------------
+def read_rgb(path):
+    width, height, channels, values = read_png(path)
+    return values.reshape(height, width, channels)[:, :, :3]
+
+
+def display_taps(n):
+    """For each of n pixels of VTK's quad, the two texels it blends and the second one's weight."""
+    taps = []
+    for i in range(n):
+        position = (i + 0.5) * (n - 1) / n
+        first = int(math.floor(position))
+        taps.append((first, min(first + 1, n - 1), position - first))
+    return taps
+
+
+def vtk_display(image, in_use, origin):
+    """What vtkOpenGLRayCastImageDisplayHelper does to a ray-cast image: its in_use[0] x in_use[1]
+    texels (placed at origin on the window, counted from the bottom-left) drawn as a linearly
+    filtered texture on a quad of as many pixels, texture coordinates from the first texel's centre
+    to the last one's.  Pixel i of a row of n then reads the texture at i + 0.5 - (i + 0.5) / n
+    texels (texel centres at whole numbers): a blend of two texels, 50/50 at the quad's edges,
+    100/0 at its middle.  image: height x width x 3, top row first (as the PNGs), a numpy array or
+    nested lists; returns the same kind, black outside the quad."""
+    height, width = len(image), len(image[0])
+    nx, ny = in_use
+    x0, y0 = origin[0], height - origin[1] - ny          # the quad's top-left, top row first
+    # The texture's row 0 is the quad's bottom row, but the taps are symmetric about the quad's
+    # middle (pixel n - 1 - i reads n - 1 minus what pixel i reads), so top-first rows read alike.
+    ytaps = display_taps(ny)
+    xtaps = display_taps(nx)
+    if numpy is not None and isinstance(image, numpy.ndarray):
+        quad = image[y0:y0 + ny, x0:x0 + nx]
+        ya, yb, fy = (numpy.array(c) for c in zip(*ytaps))
+        xa, xb, fx = (numpy.array(c) for c in zip(*xtaps))
+        rows = quad[ya] * (1 - fy)[:, None, None] + quad[yb] * fy[:, None, None]
+        out = numpy.zeros_like(image)
+        out[y0:y0 + ny, x0:x0 + nx] = (rows[:, xa] * (1 - fx)[None, :, None]
+                                       + rows[:, xb] * fx[None, :, None])
+        return out
+    out = [[(0.0, 0.0, 0.0)] * width for _ in range(height)]
+    for r, (ya, yb, fy) in enumerate(ytaps):
+        first, second = image[y0 + ya], image[y0 + yb]
+        blended = [tuple(u * (1 - fy) + v * fy for u, v in zip(first[x0 + x], second[x0 + x]))
+                   for x in range(nx)]
+        out[y0 + r][x0:x0 + nx] = [tuple(a * (1 - fx) + b * fx
+                                         for a, b in zip(blended[xa], blended[xb]))
+                                   for xa, xb, fx in xtaps]
+    return out
+
+
+def like_for_like(args, tag, ref):
+    """VTK's frame against its converged image before its display step (ray-cast images), and ours
+    put through the same display step, each then against its own converged image."""
+    frame_raw = os.path.join(args.work, tag + "_vtkraw.png")
+    geometry = [json.load(open(os.path.splitext(p)[0] + ".json")) for p in (frame_raw, ref["vtk_raw"])]
+    if (geometry[0]["in_use"], geometry[0]["origin"]) != (geometry[1]["in_use"], geometry[1]["origin"]):
+        raise ValueError("VTK's ray-cast images of %s and its converged image sit differently: %s, %s"
+                         % (tag, geometry[0], geometry[1]))
+    in_use, origin = geometry[0]["in_use"], geometry[0]["origin"]
+
+    def err(a, b):
+        d = numpy.abs(a - b)
+        return float(numpy.sqrt((d * d).mean())), float(d.max())
+
+    def as_8_bit(image):   # the window is 8 bits a channel, as VTK's PNG
+        return numpy.round(image * 255.0) / 255.0
+    vtk_frame_raw, vtk_ref_raw = read_rgb(frame_raw), read_rgb(ref["vtk_raw"])
+    model = max(err(as_8_bit(vtk_display(vtk_frame_raw, in_use, origin)),
+                    read_rgb(os.path.join(args.work, tag + "_vtk.png")))[0],
+                err(as_8_bit(vtk_display(vtk_ref_raw, in_use, origin)), read_rgb(ref["vtk"]))[0])
+    if model > DISPLAY_MODEL_RMSE:
+        print("compare_vtk: WARNING %s: the model of VTK's display misses VTK's picture by RMSE %.4f "
+              "(> %g): the like-for-like columns are not to be trusted" % (tag, model, DISPLAY_MODEL_RMSE),
+              file=sys.stderr)
+    raw_rmse, raw_max = err(vtk_frame_raw, vtk_ref_raw)
+    shown_rmse, shown_max = err(
+        as_8_bit(vtk_display(read_rgb(os.path.join(args.work, tag + "_ours.png")), in_use, origin)),
+        as_8_bit(vtk_display(read_rgb(ref["ours"]), in_use, origin)))
+    return {"vtk_raw_rmse": raw_rmse, "vtk_raw_max_err": raw_max,
+            "ours_vtk_display_rmse": shown_rmse, "ours_vtk_display_max_err": shown_max,
+            "vtk_display_model_rmse": model, "vtk_image_in_use": in_use, "vtk_image_origin": origin}
 
 
 # ---- the report ------------------------------------------------------------------------------------
@@ -592,14 +702,28 @@ def markdown(args, machine, summaries, skipped, failures):
                   "keeps its early termination). Errors over RGB in 0..1 from the 8-bit PNGs (so "
                   "1/255 = 0.0039 is one grey level). Issue 5: ours should be no worse than VTK's."
                   % args.ref_step, "",
+                  "VTK draws its ray-cast image on the window as a linearly filtered texture whose N "
+                  "texel centres are spread over N pixels, a blend of two texels that is 50/50 at "
+                  "the image's edges (docs/06): a blur, which lowers a coarse frame's error. So two "
+                  "more columns compare like with like, for VTK's CPU mapper: VTK's ray-cast images "
+                  "before that display step (`bench/vtk_raw_image.py`) against our pictures, and our "
+                  "pictures put through the same display step against VTK's. \"model\": how far "
+                  "that display step, applied to VTK's ray-cast images, is from VTK's own pictures.", "",
                   "| row | view | step mm | ours RMSE | ours max | VTK RMSE | VTK max | ours ≤ VTK | "
-                  "ours ref vs VTK ref RMSE |", "|---|---|---|---|---|---|---|---|---|"]
+                  "VTK RMSE before its display | ours RMSE through VTK's display | like for like: "
+                  "ours ≤ VTK | model | ours ref vs VTK ref RMSE |", "|" + "---|" * 13]
         for s in summaries:
             if "ours_rmse" not in s:
                 continue
-            lines.append("| %s | %d | %.4g | %.4f | %.3f | %.4f | %.3f | %s | %.4f%s |" % (
+            if "vtk_raw_rmse" in s:
+                like = "%.4f | %.4f | %s | %.4f" % (
+                    s["vtk_raw_rmse"], s["ours_vtk_display_rmse"],
+                    "yes" if s["accuracy_pass_like_for_like"] else "NO", s["vtk_display_model_rmse"])
+            else:
+                like = "— | — | — | —"
+            lines.append("| %s | %d | %.4g | %.4f | %.3f | %.4f | %.3f | %s | %s | %.4f%s |" % (
                 s["row"], s["view"], s["step_mm"], s["ours_rmse"], s["ours_max_err"], s["vtk_rmse"],
-                s["vtk_max_err"], "yes" if s["accuracy_pass"] else "NO", s["refs_rmse"],
+                s["vtk_max_err"], "yes" if s["accuracy_pass"] else "NO", like, s["refs_rmse"],
                 " (differ: check the scene)" if s["refs_rmse"] > REFS_AGREE_RMSE else ""))
     if failures:
         lines += ["", "Failures:"] + ["- %s view %d step %g: %s" % (

@@ -36,6 +36,17 @@ if(Python3_Interpreter_FOUND)
       --build-dir ${CMAKE_BINARY_DIR} --results ${bench_out}/results_ab2 --work ${bench_out}/work_ab2)
   set_tests_properties(bench.ab_reports_a_changed_image PROPERTIES
     PASS_REGULAR_EXPRESSION "\\| coarse ert \\| [0-9.]+ \\| [0-9.]+ \\| NO \\|")
+  # The model of VTK's display step that the accuracy table's like-for-like columns use
+  # (docs/06): by hand, and against a picture VTK made (data/, see the script's header).
+  add_test(NAME bench.vtk_display_model
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_vtk_display.py)
+  set_tests_properties(bench.vtk_display_model PROPERTIES PASS_REGULAR_EXPRESSION "all checks passed")
+  # bench/vtk_raw_image.py without the peer's path: a one-line error, not a trace.
+  add_test(NAME bench.vtk_raw_image_needs_peer
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/vtk_raw_image.py --raw-out ${bench_out}/raw.png)
+  set_tests_properties(bench.vtk_raw_image_needs_peer PROPERTIES
+    PASS_REGULAR_EXPRESSION "vtk_raw_image: give --peer PATH and --raw-out PATH")
   set_tests_properties(bench.smoke bench.smoke_missing_vtk_peer bench.smoke_extra_row bench.ab_smoke
-    bench.ab_reports_a_changed_image PROPERTIES LABELS bench-smoke)
+    bench.ab_reports_a_changed_image bench.vtk_display_model bench.vtk_raw_image_needs_peer
+    PROPERTIES LABELS bench-smoke)
 endif()
