@@ -2,7 +2,8 @@
 """Where each renderer's error is: its benchmark frame and its difference from its own converged image.
 
   /usr/bin/python3 bench/error_maps.py --row ch06-composite --step 1 --view 2 \\
-      [--work build/bench-work] [--gain 8] [--crop X0,Y0,X1,Y1] [--out docs/images/error_maps_ch06_s1_v2.png]
+      [--work build/bench-work] [--gain 8] [--crop X0,Y0,X1,Y1] [--like-for-like]
+      [--out docs/images/error_maps_ch06_s1_v2.png]
 
 Reads the images that `bench/compare_vtk.py --accuracy` leaves in --work (ROW_sSTEP_vVIEW_ours.png,
 ROW_vVIEW_ref_ours.png and the same for vtk) and draws, for ours and for VTK, the frame beside
@@ -10,9 +11,12 @@ ROW_vVIEW_ref_ours.png and the same for vtk) and draws, for ours and for VTK, th
 printed in each title is compare_vtk's (RGB, 0..1, 8-bit PNGs).  With --crop, two more panels per
 renderer show that box of pixels (x from X0 up to X1, y from Y0 up to Y1, y down from the top) enlarged:
 the frame, brighter by --crop-gain, and its error, and the title says what share of the renderer's
-squared error lies inside the box.  Run compare_vtk first.
+squared error lies inside the box.  With --like-for-like, two more rows: VTK's ray-cast image before
+VTK's display step resamples it (compare_vtk keeps it as ROW_..._vtkraw.png), and ours put through
+that display step (compare_vtk.vtk_display; docs/06).  Run compare_vtk first.
 """
 import argparse
+import json
 import os
 import sys
 
@@ -44,6 +48,9 @@ def main(argv):
     p.add_argument("--gain", type=float, default=8.0, help="error scale: an error of 1/GAIN is white (8)")
     p.add_argument("--crop", default=None, help="X0,Y0,X1,Y1: also show this box of pixels enlarged")
     p.add_argument("--crop-gain", type=float, default=3.0, help="brightness of the enlarged frame (3)")
+    p.add_argument("--like-for-like", action="store_true",
+                   help="two more rows: VTK's ray-cast image before its display step and ours through that "
+                        "step (compare_vtk's like-for-like columns; needs its ROW_..._vtkraw.png images)")
     p.add_argument("--out", default=None, help="PNG to write (default docs/images/error_maps_ROW_sSTEP_vVIEW.png)")
     args = p.parse_args(argv)
     out = args.out or os.path.join(REPO, "docs", "images", "error_maps_%s_s%s_v%d.png" % (args.row, args.step, args.view))
@@ -56,23 +63,38 @@ def main(argv):
         if len(crop) != 4 or crop[0] < 0 or crop[1] < 0 or crop[2] <= crop[0] or crop[3] <= crop[1]:
             sys.exit("error_maps.py: --crop %s: give X0,Y0,X1,Y1 in pixels with 0 <= X0 < X1 and 0 <= Y0 < Y1"
                      % args.crop)
-    panels = []
-    for who, name in (("ours", "ours"), ("vtk", "VTK 9.1")):
+    def image_pair(who):
         frame = os.path.join(args.work, "%s_s%s_v%d_%s.png" % (args.row, args.step, args.view, who))
         ref = os.path.join(args.work, "%s_v%d_ref_%s.png" % (args.row, args.view, who))
         for path in (frame, ref):
             if not os.path.exists(path):
                 sys.exit("error_maps.py: %s is missing: run bench/compare_vtk.py --accuracy with this row, "
                          "step and view first" % path)
-        rmse, worst = compare_vtk.rgb_error(frame, ref)
-        a, b = rgb(frame), rgb(ref)
+        return (frame, ref), rgb(frame), rgb(ref)
+
+    pairs = []   # (title, frame, converged)
+    for who, name in (("ours", "ours"), ("vtk", "VTK 9.1")):
+        paths, a, b = image_pair(who)
+        pairs.append((name, a, b))
+    if args.like_for_like:
+        # compare_vtk's like-for-like columns: VTK before its display step, ours through it.
+        paths, a, b = image_pair("vtkraw")
+        geometry = json.load(open(os.path.splitext(paths[0])[0] + ".json"))
+        pairs.append(("VTK 9.1 before its display step", a, b))
+        shown = [numpy.round(compare_vtk.vtk_display(image, geometry["in_use"], geometry["origin"]) * 255.0) / 255.0
+                 for image in pairs[0][1:]]
+        pairs.append(("ours through VTK's display step", shown[0], shown[1]))
+    panels = []
+    for name, a, b in pairs:
+        rmse = float(numpy.sqrt(((a - b) ** 2).mean()))
+        worst = float(numpy.abs(a - b).max())
         if crop and (crop[2] > a.shape[1] or crop[3] > a.shape[0]):
-            sys.exit("error_maps.py: --crop %s reaches outside %s (%d x %d)" % (args.crop, frame, a.shape[1], a.shape[0]))
+            sys.exit("error_maps.py: --crop %s reaches outside the %d x %d frames" % (args.crop, a.shape[1], a.shape[0]))
         squared = ((a - b) ** 2).sum(axis=2)
         share = squared[crop[1]:crop[3], crop[0]:crop[2]].sum() / max(squared.sum(), 1e-30) if crop else None
         panels.append((name, a, numpy.clip(numpy.abs(a - b).max(axis=2) * args.gain, 0.0, 1.0), rmse, worst, share))
     columns = 4 if crop else 2
-    figure, axes = plt.subplots(2, columns, figsize=(4.5 * columns, 9))
+    figure, axes = plt.subplots(len(panels), columns, figsize=(4.5 * columns, 4.5 * len(panels)))
     for row, (name, frame, error, rmse, worst, share) in enumerate(panels):
         axes[row][0].imshow(frame)
         axes[row][0].set_title("%s: step %s mm, view %d" % (name, args.step, args.view))
@@ -91,10 +113,10 @@ def main(argv):
             axis.set_xticks([])
             axis.set_yticks([])
     figure.suptitle("%s: where the error is (white: %.3f or more)" % (args.row, 1.0 / args.gain))
-    figure.tight_layout(rect=(0.0, 0.0, 1.0, 0.97))   # room for the title above
+    figure.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - 0.03 * 2 / len(panels)))   # room for the title above
     os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
     figure.savefig(out, dpi=80)
-    print("error_maps.py: wrote %s (ours RMSE %.4f, VTK RMSE %.4f)" % (out, panels[0][3], panels[1][3]))
+    print("error_maps.py: wrote %s (RMSE: %s)" % (out, ", ".join("%s %.4f" % (p[0], p[3]) for p in panels)))
     return 0
 
 
