@@ -123,7 +123,9 @@ def parse_args(argv):
     p.add_argument("--accuracy", action="store_true",
                    help="also render each renderer's converged image (--ref-step, ours with --ert 0 "
                         "when it has that option) and report the benchmark frame's RMSE and max "
-                        "error against it (RGB, 0..1, from the 8-bit PNGs)")
+                        "error against it (RGB, 0..1, from the 8-bit PNGs); for VTK's CPU mapper also "
+                        "like for like: VTK before its display step (bench/vtk_raw_image.py) and ours "
+                        "through that step (needs numpy)")
     p.add_argument("--ref-step", type=float, default=0.05, help="converged image's step, mm (0.05)")
     p.add_argument("--results", default=os.path.join(REPO, "bench", "results"),
                    help="where vtk_compare.md and .jsonl go (default: bench/results)")
