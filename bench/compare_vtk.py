@@ -636,37 +636,44 @@ def vtk_display(image, in_use, origin):
     return out
 
 
+def raw_image_geometry(raw_png):
+    """Where VTK drew its ray-cast image: the .json bench/vtk_raw_image.py writes beside the PNG."""
+    with open(os.path.splitext(raw_png)[0] + ".json") as f:
+        return json.load(f)
+
+
+def shown_by_vtk(image, geometry):
+    """image through VTK's display step, on an 8-bit window like VTK's PNG (numpy image)."""
+    return numpy.round(vtk_display(image, geometry["in_use"], geometry["origin"]) * 255.0) / 255.0
+
+
 def like_for_like(args, tag, ref):
     """VTK's frame against its converged image before its display step (ray-cast images), and ours
     put through the same display step, each then against its own converged image."""
     frame_raw = os.path.join(args.work, tag + "_vtkraw.png")
-    geometry = [json.load(open(os.path.splitext(p)[0] + ".json")) for p in (frame_raw, ref["vtk_raw"])]
-    if (geometry[0]["in_use"], geometry[0]["origin"]) != (geometry[1]["in_use"], geometry[1]["origin"]):
+    geometry = raw_image_geometry(frame_raw)
+    ref_geometry = raw_image_geometry(ref["vtk_raw"])
+    if (geometry["in_use"], geometry["origin"]) != (ref_geometry["in_use"], ref_geometry["origin"]):
         raise ValueError("VTK's ray-cast images of %s and its converged image sit differently: %s, %s"
-                         % (tag, geometry[0], geometry[1]))
-    in_use, origin = geometry[0]["in_use"], geometry[0]["origin"]
+                         % (tag, geometry, ref_geometry))
 
     def err(a, b):
         d = numpy.abs(a - b)
         return float(numpy.sqrt((d * d).mean())), float(d.max())
-
-    def as_8_bit(image):   # the window is 8 bits a channel, as VTK's PNG
-        return numpy.round(image * 255.0) / 255.0
     vtk_frame_raw, vtk_ref_raw = read_rgb(frame_raw), read_rgb(ref["vtk_raw"])
-    model = max(err(as_8_bit(vtk_display(vtk_frame_raw, in_use, origin)),
-                    read_rgb(os.path.join(args.work, tag + "_vtk.png")))[0],
-                err(as_8_bit(vtk_display(vtk_ref_raw, in_use, origin)), read_rgb(ref["vtk"]))[0])
+    model = max(err(shown_by_vtk(vtk_frame_raw, geometry), read_rgb(os.path.join(args.work, tag + "_vtk.png")))[0],
+                err(shown_by_vtk(vtk_ref_raw, geometry), read_rgb(ref["vtk"]))[0])
     if model > DISPLAY_MODEL_RMSE:
         print("compare_vtk: WARNING %s: the model of VTK's display misses VTK's picture by RMSE %.4f "
               "(> %g): the like-for-like columns are not to be trusted" % (tag, model, DISPLAY_MODEL_RMSE),
               file=sys.stderr)
     raw_rmse, raw_max = err(vtk_frame_raw, vtk_ref_raw)
-    shown_rmse, shown_max = err(
-        as_8_bit(vtk_display(read_rgb(os.path.join(args.work, tag + "_ours.png")), in_use, origin)),
-        as_8_bit(vtk_display(read_rgb(ref["ours"]), in_use, origin)))
+    shown_rmse, shown_max = err(shown_by_vtk(read_rgb(os.path.join(args.work, tag + "_ours.png")), geometry),
+                                shown_by_vtk(read_rgb(ref["ours"]), geometry))
     return {"vtk_raw_rmse": raw_rmse, "vtk_raw_max_err": raw_max,
             "ours_vtk_display_rmse": shown_rmse, "ours_vtk_display_max_err": shown_max,
-            "vtk_display_model_rmse": model, "vtk_image_in_use": in_use, "vtk_image_origin": origin}
+            "vtk_display_model_rmse": model, "vtk_image_in_use": geometry["in_use"],
+            "vtk_image_origin": geometry["origin"]}
 
 
 # ---- the report ------------------------------------------------------------------------------------

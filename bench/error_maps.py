@@ -16,7 +16,6 @@ VTK's display step resamples it (compare_vtk keeps it as ROW_..._vtkraw.png), an
 that display step (compare_vtk.vtk_display; docs/06).  Run compare_vtk first.
 """
 import argparse
-import json
 import os
 import sys
 
@@ -31,11 +30,6 @@ import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402  (after choosing the Agg backend)
 
 REPO = compare_vtk.REPO
-
-
-def rgb(path):
-    width, height, channels, values = compare_vtk.read_png(path)
-    return numpy.asarray(values).reshape(height, width, channels)[:, :, :3]
 
 
 def main(argv):
@@ -70,20 +64,19 @@ def main(argv):
             if not os.path.exists(path):
                 sys.exit("error_maps.py: %s is missing: run bench/compare_vtk.py --accuracy with this row, "
                          "step and view first" % path)
-        return (frame, ref), rgb(frame), rgb(ref)
+        return frame, compare_vtk.read_rgb(frame), compare_vtk.read_rgb(ref)
 
     pairs = []   # (title, frame, converged)
     for who, name in (("ours", "ours"), ("vtk", "VTK 9.1")):
-        paths, a, b = image_pair(who)
+        _, a, b = image_pair(who)
         pairs.append((name, a, b))
     if args.like_for_like:
         # compare_vtk's like-for-like columns: VTK before its display step, ours through it.
-        paths, a, b = image_pair("vtkraw")
-        geometry = json.load(open(os.path.splitext(paths[0])[0] + ".json"))
+        frame_raw, a, b = image_pair("vtkraw")
+        geometry = compare_vtk.raw_image_geometry(frame_raw)
         pairs.append(("VTK 9.1 before its display step", a, b))
-        shown = [numpy.round(compare_vtk.vtk_display(image, geometry["in_use"], geometry["origin"]) * 255.0) / 255.0
-                 for image in pairs[0][1:]]
-        pairs.append(("ours through VTK's display step", shown[0], shown[1]))
+        pairs.append(("ours through VTK's display step",
+                      compare_vtk.shown_by_vtk(pairs[0][1], geometry), compare_vtk.shown_by_vtk(pairs[0][2], geometry)))
     panels = []
     for name, a, b in pairs:
         rmse = float(numpy.sqrt(((a - b) ** 2).mean()))
