@@ -12,6 +12,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #if defined(__SSE2__)
@@ -35,13 +37,22 @@ struct FourSamples {
     __m128 entry_x, entry_y, entry_z;   // the ray's entry point, voxels, in all four lanes
     __m128 step_x, step_y, step_z;      // one full step, voxels
     __m128 last_x, last_y, last_z;      // the last cell's lower corner, as float
+    __m128i stride_y, stride_z;         // the grid's strides, in all four lanes
+
+    // a * b in each 32-bit lane, the low 32 bits (SSE2 multiplies only lanes 0 and 2 at a time).
+    static __m128i times(__m128i a, __m128i b) {
+        const __m128i even = _mm_mul_epu32(a, b);                                        // lanes 0, 2
+        const __m128i odd = _mm_mul_epu32(_mm_srli_si128(a, 4), _mm_srli_si128(b, 4));    // lanes 1, 3
+        return _mm_unpacklo_epi32(_mm_shuffle_epi32(even, _MM_SHUFFLE(0, 0, 2, 0)), _mm_shuffle_epi32(odd, _MM_SHUFFLE(0, 0, 2, 0)));
+    }
 
     FourSamples(const VoxelGrid<T>& voxel_grid, const VisibleCellBits& cell_bits, const VoxelRay& ray, glm::vec3 step_voxel)
         : grid(voxel_grid), bits(cell_bits),
           entry_x(_mm_set1_ps(ray.entry_voxel.x)), entry_y(_mm_set1_ps(ray.entry_voxel.y)), entry_z(_mm_set1_ps(ray.entry_voxel.z)),
           step_x(_mm_set1_ps(step_voxel.x)), step_y(_mm_set1_ps(step_voxel.y)), step_z(_mm_set1_ps(step_voxel.z)),
           last_x(_mm_set1_ps(float(voxel_grid.last_cell.x))), last_y(_mm_set1_ps(float(voxel_grid.last_cell.y))),
-          last_z(_mm_set1_ps(float(voxel_grid.last_cell.z))) {}
+          last_z(_mm_set1_ps(float(voxel_grid.last_cell.z))),
+          stride_y(_mm_set1_epi32(int(voxel_grid.stride_y))), stride_z(_mm_set1_epi32(int(voxel_grid.stride_z))) {}
 
     // Full steps k .. k + 3 (all before the residual step): bit l of the result says whether sample
     // k + l's voxel cell may show (eq. 5); when any may, values[0..3] get all four trilinear values.
@@ -56,16 +67,12 @@ struct FourSamples {
         const __m128i i = _mm_cvttps_epi32(_mm_min_ps(p_x, last_x));
         const __m128i j = _mm_cvttps_epi32(_mm_min_ps(p_y, last_y));
         const __m128i k_cell = _mm_cvttps_epi32(_mm_min_ps(p_z, last_z));
-        alignas(16) int lane_i[4], lane_j[4], lane_k[4];
-        _mm_store_si128(reinterpret_cast<__m128i*>(lane_i), i);
-        _mm_store_si128(reinterpret_cast<__m128i*>(lane_j), j);
-        _mm_store_si128(reinterpret_cast<__m128i*>(lane_k), k_cell);
-        std::ptrdiff_t index[4];
+        // Their indices i + nx (j + ny k), four at a time in 32 bits (main() checks that they fit).
+        alignas(16) int index[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(index),
+                        _mm_add_epi32(i, _mm_add_epi32(times(j, stride_y), times(k_cell, stride_z))));
         unsigned may_show = 0;
-        for (int lane = 0; lane < 4; ++lane) {
-            index[lane] = lane_i[lane] + lane_j[lane] * grid.stride_y + lane_k[lane] * grid.stride_z;
-            may_show |= unsigned(bits.may_show(index[lane])) << lane;
-        }
+        for (int lane = 0; lane < 4; ++lane) may_show |= unsigned(bits.may_show(index[lane])) << lane;
         if (may_show == 0) return 0;   // none can show: no voxel read
         // The weights and the seven lerps, as linear_in_cell, four at a time.
         const __m128 f_x = _mm_sub_ps(p_x, _mm_cvtepi32_ps(i));
@@ -80,10 +87,26 @@ struct FourSamples {
         };
         auto lerp = [](__m128 a, __m128 b, __m128 f) { return _mm_add_ps(a, _mm_mul_ps(f, _mm_sub_ps(b, a))); };
         const std::ptrdiff_t dx = grid.corner_offset.x, dy = grid.corner_offset.y, dz = grid.corner_offset.z;
-        const __m128 c00 = lerp(corner(0), corner(dx), f_x);
-        const __m128 c10 = lerp(corner(dy), corner(dy + dx), f_x);
-        const __m128 c01 = lerp(corner(dz), corner(dz + dx), f_x);
-        const __m128 c11 = lerp(corner(dz + dy), corner(dz + dy + dx), f_x);
+        // The x lerp of corners d and d + dx.  With int16 voxels (the CT) the two sit side by side
+        // in memory (dx = 1): one 32-bit load per lane reads both, and shifts split it into its low
+        // half (corner d, little-endian x86) and its high half, the same integers as two reads.
+        auto along_x = [&](std::ptrdiff_t d) {
+            if constexpr (std::is_same_v<T, std::int16_t>) {
+                if (dx == 1) {
+                    std::int32_t pair[4];
+                    for (int lane = 0; lane < 4; ++lane) std::memcpy(&pair[lane], v + index[lane] + d, 4);
+                    const __m128i both = _mm_setr_epi32(pair[0], pair[1], pair[2], pair[3]);
+                    const __m128i low = _mm_srai_epi32(_mm_slli_epi32(both, 16), 16);   // sign-extended
+                    const __m128i high = _mm_srai_epi32(both, 16);
+                    return lerp(_mm_cvtepi32_ps(low), _mm_cvtepi32_ps(high), f_x);
+                }
+            }
+            return lerp(corner(d), corner(d + dx), f_x);
+        };
+        const __m128 c00 = along_x(0);
+        const __m128 c10 = along_x(dy);
+        const __m128 c01 = along_x(dz);
+        const __m128 c11 = along_x(dz + dy);
         _mm_storeu_ps(values, lerp(lerp(c00, c10, f_y), lerp(c01, c11, f_y), f_z));
         return may_show;
         // [/quote:four_samples]

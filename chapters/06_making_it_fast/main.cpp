@@ -355,7 +355,8 @@ int main(int argc, char** argv) {
             visit_voxels(volume, [&](const auto* voxels) {
                 const VoxelGrid grid(volume, voxels);
                 auto cell_of = [&](glm::vec3 p) { return grid.cell_in_box(p); };   // the voxel cell
-                const bool four_at_a_time = settings.simd == "on" && FourSamples<float>::available && context.step_after_hit;
+                const bool four_at_a_time = settings.simd == "on" && FourSamples<float>::available && context.step_after_hit &&
+                                            volume.voxel_count() <= std::size_t(INT32_MAX);   // its lanes' indices are 32-bit
                 if (settings.interpolation == "linear")
                     render_with([&](glm::vec3 p, auto cell) { return grid.linear_in_cell(p, cell); }, cell_of,
                                 four_at_a_time ? &grid : nullptr);
