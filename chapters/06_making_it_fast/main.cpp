@@ -50,6 +50,7 @@ struct Settings {
     std::string skip = "leap";             // leap: cells, and leaps across empty boxes | cells | off
     std::string ray_bounds = "on";         // on: each ray only between its first and last cell to sample (eq. 6)
     std::string after_hit = "samples";     // samples: after a ray's first hit, sample by sample (eq. 7) | cells
+    std::string approach = "step";         // step: with ray bounds, sample by sample from where they begin (eq. 7) | walk
     std::string simd = "on";               // on: sample by sample, four at a time in SSE2 lanes | off: one at a time
     int cell_voxels = 4;                   // macro cell side, voxels (docs/06, "Cell size")
     std::string tiles = "on";              // on: threads take square tiles | off: rows, as chapter 04
@@ -75,6 +76,7 @@ struct RayContext {
     const std::vector<std::uint8_t>* distance;  // per cell: cells to the nearest one to sample; or none
     const VisibleCellBits* voxel_cells;         // per voxel cell: may a sample in it show? or none
     bool step_after_hit;           // after a ray's first sample that may show: sample by sample (eq. 7)
+    bool step_from_bounds;         // and from where the ray's bounds begin, without walking to the hit (eq. 7)
     bool skip;                     // false: no cell is skipped (for comparison)
     GreyWindow window;             // --ray max: black and white
     bool refine_peak;              // --ray max: probe either side of the brightest sample (eq. 4)
@@ -117,8 +119,16 @@ template <class Sample, class CellOf, class T>
     // The walk hands over samples from k_first on (after a stretch sample by sample, from where it ended).
     int k_first = 0;
     float t_walk = range.t_begin;
+    // Where the ray has bounds (eq. 6; t_end is then finite) it starts sample by sample right at
+    // t_begin, where it can first meet a cell to sample: the bounds put it near the object, and
+    // stepping there costs less than walking the cells to the first sample that may show (eq. 7).
+    bool step_first = context.step_from_bounds && std::isfinite(range.t_end);
     for (bool opaque = false; !opaque;) {
-        int k_hit = -1;                         // the first sample that may show: from here, sample by sample
+        int k_hit = -1;                         // from this sample on, sample by sample
+        if (step_first) {   // the first sample at or after t_begin, or one before it (a skipped one: it adds 0)
+            step_first = false;
+            k_hit = std::max(0, int(std::max(range.t_begin, 0.0f) / context.step_mm - 0.5f));
+        } else
         march_skipping(*context.cells, steps, [&](std::size_t cell) { return context.skip && !context.visible[cell]; },
                        [&](int k_begin, int k_end) {
             for (int k = std::max(k_begin, k_first); k < k_end; ++k) {
@@ -256,6 +266,10 @@ int main(int argc, char** argv) {
                    std::to_string(kWalkAgain) + " in a row that cannot show (eq. 7; the image is the same); "
                    "cells: keep walking the macro cells")
         ->check(CLI::IsMember({"samples", "cells"}))->capture_default_str();
+    app.add_option("--approach", settings.approach, "composite, --after-hit samples, with ray bounds: step: a ray goes "
+                   "sample by sample from where its bounds begin, as after a hit (eq. 7; the image is the same); "
+                   "walk: it walks the macro cells to its first sample that may show")
+        ->check(CLI::IsMember({"step", "walk"}))->capture_default_str();
     app.add_option("--simd", settings.simd, std::string("composite, --interp linear: on: after a ray's first hit, four samples at "
                    "a time in SSE2's lanes (the image is the same") + (FourSamples<float>::available ? "" : "; not on this processor: one at a time") +
                    "); off: one at a time")
@@ -306,6 +320,7 @@ int main(int argc, char** argv) {
                                  settings.ert_epsilon > 0.0f ? 1.0f - settings.ert_epsilon : INFINITY,
                                  &cells, visible, settings.skip == "leap" ? &distance : nullptr,
                                  use_voxel_cells ? &voxel_cells : nullptr, use_voxel_cells && settings.after_hit == "samples",
+                                 use_voxel_cells && settings.after_hit == "samples" && use_ray_bounds && settings.approach == "step",
                                  settings.skip != "off", window, settings.refine_peak == "on"};
 
         // ---- the camera -----------------------------------------------------------------------

@@ -177,6 +177,24 @@ TEST(Chapter06, SteppingAfterTheHitNeverChangesThePixels) {
     }
 }
 
+// With ray bounds a ray goes sample by sample from where its bounds begin instead of walking the
+// cells to its first sample that may show (--approach step, eq. 7): the samples before t_begin lie
+// in skipped cells, so the image is the walk's, on every scene at two steps, and so is the count
+// of samples read for these transfer functions (a band one could only add reads that add nothing,
+// as above).  It fails for a build that starts two samples late (tried; one sample late still
+// falls in front of every object here, inside the bounds' margin, and passes).
+TEST(Chapter06, SteppingFromTheBoundsNeverChangesThePixels) {
+    for (const auto& [args, step] : scenes_at_two_steps()) {
+        const std::string& volume = args[1];
+        std::string output_walk, output_step;
+        const Image walk = render_exr(kProgram, with(args, {"--approach", "walk"}), "approach_walk", &output_walk);
+        const Image stepped = render_exr(kProgram, with(args, {"--approach", "step"}), "approach_step", &output_step);
+        EXPECT_TRUE(same_pixels(walk, stepped)) << volume << " step " << step;
+        EXPECT_EQ(samples_of(output_walk), samples_of(output_step)) << volume << " step " << step;
+        EXPECT_GT(samples_of(output_step), 0.0) << volume;
+    }
+}
+
 // Four samples at a time (four_samples.h) computes each lane as the scalar code computes one sample,
 // and takes the same bit tests and the same samples in the same order: the image and the count of
 // samples read are those of one at a time, on every scene and at two steps (on a processor without
