@@ -8,9 +8,9 @@
 //    across boxes of such cells it leaps (eq. 3); inside the cells it samples, chapter 04's test
 //    of each sample's voxel cell, as one bit per cell (eq. 5); and each ray starts and stops where
 //    it can first and last meet a cell to sample, from the cells' boxes drawn into the image
-//    (common/ray_bounds.h, eq. 6); once a ray has met the object it steps sample by sample, and
-//    walks again only after a run of samples that cannot show (eq. 7), four samples at a time in
-//    SSE2's lanes ("Four samples at a time", four_samples.h).  No sample moves, so the
+//    (common/ray_bounds.h, eq. 6); from there (or, without bounds, once a ray has met the object)
+//    it steps sample by sample, and walks again only after a run of samples that cannot show
+//    (eq. 7, 7'), four samples at a time in SSE2's lanes ("Four samples at a time", four_samples.h).  No sample moves, so the
 //    image is chapter 04's bit for bit (chapter 05's with --jitter off, for MIP with --refine-peak off);
 //  * early ray termination, as in chapter 04; for MIP, once the maximum reaches white;
 //  * threads on tiles of 32 x 32 pixels instead of rows (docs/06, "Tiles");
