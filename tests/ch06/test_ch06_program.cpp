@@ -71,6 +71,20 @@ std::vector<std::pair<std::vector<std::string>, std::string>> scenes_at_two_step
     return out;
 }
 
+// Every scene at two steps rendered with `option` set to `a` and to `b`: the same pixels, the same
+// count of samples read, and some samples read.
+void expect_same_pixels_and_samples_either_way(const std::string& option, const std::string& a, const std::string& b) {
+    for (const auto& [args, step] : scenes_at_two_steps()) {
+        const std::string& volume = args[1];
+        std::string output_a, output_b;
+        const Image image_a = render_exr(kProgram, with(args, {option, a}), "either_a", &output_a);
+        const Image image_b = render_exr(kProgram, with(args, {option, b}), "either_b", &output_b);
+        EXPECT_TRUE(same_pixels(image_a, image_b)) << volume << " step " << step << ": " << option << " " << a << " / " << b;
+        EXPECT_EQ(samples_of(output_a), samples_of(output_b)) << volume << " step " << step << ": " << option;
+        EXPECT_GT(samples_of(output_b), 0.0) << volume << ": " << option << " " << b;
+    }
+}
+
 }  // namespace
 
 TEST(Chapter06, CompositeIsChapter04BitForBit) {
@@ -184,15 +198,7 @@ TEST(Chapter06, SteppingAfterTheHitNeverChangesThePixels) {
 // as above).  It fails for a build that starts two samples late (tried; one sample late still
 // falls in front of every object here, inside the bounds' margin, and passes).
 TEST(Chapter06, SteppingFromTheBoundsNeverChangesThePixels) {
-    for (const auto& [args, step] : scenes_at_two_steps()) {
-        const std::string& volume = args[1];
-        std::string output_walk, output_step;
-        const Image walk = render_exr(kProgram, with(args, {"--approach", "walk"}), "approach_walk", &output_walk);
-        const Image stepped = render_exr(kProgram, with(args, {"--approach", "step"}), "approach_step", &output_step);
-        EXPECT_TRUE(same_pixels(walk, stepped)) << volume << " step " << step;
-        EXPECT_EQ(samples_of(output_walk), samples_of(output_step)) << volume << " step " << step;
-        EXPECT_GT(samples_of(output_step), 0.0) << volume;
-    }
+    expect_same_pixels_and_samples_either_way("--approach", "walk", "step");
 }
 
 // Four samples at a time (four_samples.h) computes each lane as the scalar code computes one sample,
@@ -202,15 +208,7 @@ TEST(Chapter06, SteppingFromTheBoundsNeverChangesThePixels) {
 // if a lane's position differs by a rounding (k + 0.5001 instead of k + 1/2) or if the lanes' cells
 // are read in the wrong order (both tried).
 TEST(Chapter06, FourSamplesAtATimeNeverChangeThePixels) {
-    for (const auto& [args, step] : scenes_at_two_steps()) {
-        const std::string& volume = args[1];
-        std::string output_one, output_four;
-        const Image one = render_exr(kProgram, with(args, {"--simd", "off"}), "one", &output_one);
-        const Image four = render_exr(kProgram, with(args, {"--simd", "on"}), "four", &output_four);
-        EXPECT_TRUE(same_pixels(one, four)) << volume << " step " << step;
-        EXPECT_EQ(samples_of(output_one), samples_of(output_four)) << volume << " step " << step;
-        EXPECT_GT(samples_of(output_four), 0.0) << volume;
-    }
+    expect_same_pixels_and_samples_either_way("--simd", "off", "on");
 }
 
 // The ray bounds (eq. 6) only leave out samples the walk would skip: with and without them the
