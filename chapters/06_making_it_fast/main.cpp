@@ -50,7 +50,7 @@ struct Settings {
     std::string skip = "leap";             // leap: cells, and leaps across empty boxes | cells | off
     std::string ray_bounds = "on";         // on: each ray only between its first and last cell to sample (eq. 6)
     std::string after_hit = "samples";     // samples: after a ray's first hit, sample by sample (eq. 7) | cells
-    std::string approach = "step";         // step: with ray bounds, sample by sample from where they begin (eq. 7) | walk
+    std::string approach = "step";         // step: with ray bounds, sample by sample from where they begin (eq. 7') | walk
     std::string simd = "on";               // on: sample by sample, four at a time in SSE2 lanes | off: one at a time
     int cell_voxels = 4;                   // macro cell side, voxels (docs/06, "Cell size")
     std::string tiles = "on";              // on: threads take square tiles | off: rows, as chapter 04
@@ -76,7 +76,7 @@ struct RayContext {
     const std::vector<std::uint8_t>* distance;  // per cell: cells to the nearest one to sample; or none
     const VisibleCellBits* voxel_cells;         // per voxel cell: may a sample in it show? or none
     bool step_after_hit;           // after a ray's first sample that may show: sample by sample (eq. 7)
-    bool step_from_bounds;         // and from where the ray's bounds begin, without walking to the hit (eq. 7)
+    bool step_from_bounds;         // and from where the ray's bounds begin, without walking to the hit (eq. 7')
     bool skip;                     // false: no cell is skipped (for comparison)
     GreyWindow window;             // --ray max: black and white
     bool refine_peak;              // --ray max: probe either side of the brightest sample (eq. 4)
@@ -121,25 +121,26 @@ template <class Sample, class CellOf, class T>
     float t_walk = range.t_begin;
     // Where the ray has bounds (eq. 6; t_end is then finite) it starts sample by sample right at
     // t_begin, where it can first meet a cell to sample: the bounds put it near the object, and
-    // stepping there costs less than walking the cells to the first sample that may show (eq. 7).
+    // stepping there costs less than walking the cells to the first sample that may show (eq. 7').
     bool step_first = context.step_from_bounds && std::isfinite(range.t_end);
     for (bool opaque = false; !opaque;) {
         int k_hit = -1;                         // from this sample on, sample by sample
         if (step_first) {   // the first sample at or after t_begin, or one before it (a skipped one: it adds 0)
             step_first = false;
             k_hit = std::max(0, int(std::max(range.t_begin, 0.0f) / context.step_mm - 0.5f));
-        } else
-        march_skipping(*context.cells, steps, [&](std::size_t cell) { return context.skip && !context.visible[cell]; },
-                       [&](int k_begin, int k_end) {
-            for (int k = std::max(k_begin, k_first); k < k_end; ++k) {
-                const glm::vec3 p = steps.position(k);
-                const auto cell = cell_of(p);                                  // its voxel cell, found once
-                if (context.voxel_cells && !context.voxel_cells->may_show(cell.index)) continue;   // its 8 voxels: invisible (eq. 5)
-                if (!add_sample(k, p, cell)) return opaque = true, false;
-                if (context.step_after_hit) return k_hit = k + 1, false;   // at the object: stop walking (eq. 7)
-            }
-            return true;
-        }, context.distance, t_walk, range.t_end);
+        } else {   // walk the cells to the first sample that may show
+            march_skipping(*context.cells, steps, [&](std::size_t cell) { return context.skip && !context.visible[cell]; },
+                           [&](int k_begin, int k_end) {
+                for (int k = std::max(k_begin, k_first); k < k_end; ++k) {
+                    const glm::vec3 p = steps.position(k);
+                    const auto cell = cell_of(p);                                  // its voxel cell, found once
+                    if (context.voxel_cells && !context.voxel_cells->may_show(cell.index)) continue;   // its 8 voxels: invisible (eq. 5)
+                    if (!add_sample(k, p, cell)) return opaque = true, false;
+                    if (context.step_after_hit) return k_hit = k + 1, false;   // at the object: stop walking (eq. 7)
+                }
+                return true;
+            }, context.distance, t_walk, range.t_end);
+        }
         if (k_hit < 0 || opaque) break;
         // Sample by sample, up to t_end (the samples beyond are skipped ones), until kWalkAgain in a
         // row cannot show: the ray has left the object, and walks again from the next sample on.
@@ -267,7 +268,7 @@ int main(int argc, char** argv) {
                    "cells: keep walking the macro cells")
         ->check(CLI::IsMember({"samples", "cells"}))->capture_default_str();
     app.add_option("--approach", settings.approach, "composite, --after-hit samples, with ray bounds: step: a ray goes "
-                   "sample by sample from where its bounds begin, as after a hit (eq. 7; the image is the same); "
+                   "sample by sample from where its bounds begin, as after a hit (eq. 7'; the image is the same); "
                    "walk: it walks the macro cells to its first sample that may show")
         ->check(CLI::IsMember({"step", "walk"}))->capture_default_str();
     app.add_option("--simd", settings.simd, std::string("composite, --interp linear: on: after a ray's first hit, four samples at "
