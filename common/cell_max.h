@@ -67,3 +67,45 @@ struct VisibleCellBits {
 
     bool may_show(std::ptrdiff_t cell) const { return (words[std::size_t(cell) >> 6] >> (cell & 63)) & 1u; }
 };
+
+// The same largest voxel for MIP, as one byte per cell: the cell's level in a grey window
+// [lo, hi], rounded up, so that no sample in a cell of level q exceeds upper(q) (docs/06, eq. 8).
+// Level 0: nothing above lo (black); levels 1 .. 254 step (hi - lo) / 254 up to hi; level 255:
+// above hi.  A ray whose maximum so far is m (or lo, if more) skips a cell of level q <= below(m)
+// without interpolating it: none of its samples can beat m.  7 MB for the CT instead of 28 MB
+// of floats; the rounding up to a level costs only samples not skipped, never a wrong skip.
+struct CellMaxLevels {
+    float lo = 0.0f, level_width = 1.0f;
+    std::vector<std::uint8_t> levels;
+
+    CellMaxLevels() = default;
+    CellMaxLevels(const Volume& volume, float window_lo, float window_hi)
+        : lo(window_lo), level_width((window_hi - window_lo) / 254.0f), levels(volume.voxel_count(), 0) {
+        const float slack = interpolation_slack(volume);
+        for_each_cell_largest_voxel(volume, [&](std::ptrdiff_t cell, float largest) {
+            levels[std::size_t(cell)] = std::uint8_t(level_at_or_above(largest + slack));
+        });
+    }
+
+    // The largest sample a cell of level q can hold (+infinity for level 255).
+    float upper(int q) const { return q >= 255 ? INFINITY : lo + float(q) * level_width; }
+
+    // The smallest level q with upper(q) >= v.
+    int level_at_or_above(float v) const {
+        if (!(v > lo)) return 0;
+        int q = int(std::min((v - lo) / level_width, 255.0f));
+        while (q < 255 && upper(q) < v) ++q;            // float rounding either way: settle on the exact level
+        while (q > 0 && upper(q - 1) >= v) --q;
+        return q;
+    }
+
+    // The largest level q with upper(q) <= m, for m >= lo: cells at or below it cannot exceed m.
+    int below(float m) const {
+        int q = int(std::min((m - lo) / level_width, 254.0f));
+        while (q < 254 && upper(q + 1) <= m) ++q;
+        while (q > 0 && upper(q) > m) --q;
+        return q;
+    }
+
+    int level(std::ptrdiff_t cell) const { return levels[std::size_t(cell)]; }
+};

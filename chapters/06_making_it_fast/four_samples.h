@@ -33,7 +33,6 @@ struct FourSamples {
     static constexpr bool available = true;
 
     const VoxelGrid<T>& grid;
-    const VisibleCellBits& bits;
     __m128 entry_x, entry_y, entry_z;   // the ray's entry point, voxels, in all four lanes
     __m128 step_x, step_y, step_z;      // one full step, voxels
     __m128 last_x, last_y, last_z;      // the last cell's lower corner, as float
@@ -46,17 +45,20 @@ struct FourSamples {
         return _mm_unpacklo_epi32(_mm_shuffle_epi32(even, _MM_SHUFFLE(0, 0, 2, 0)), _mm_shuffle_epi32(odd, _MM_SHUFFLE(0, 0, 2, 0)));
     }
 
-    FourSamples(const VoxelGrid<T>& voxel_grid, const VisibleCellBits& cell_bits, const VoxelRay& ray, glm::vec3 step_voxel)
-        : grid(voxel_grid), bits(cell_bits),
+    FourSamples(const VoxelGrid<T>& voxel_grid, const VoxelRay& ray, glm::vec3 step_voxel)
+        : grid(voxel_grid),
           entry_x(_mm_set1_ps(ray.entry_voxel.x)), entry_y(_mm_set1_ps(ray.entry_voxel.y)), entry_z(_mm_set1_ps(ray.entry_voxel.z)),
           step_x(_mm_set1_ps(step_voxel.x)), step_y(_mm_set1_ps(step_voxel.y)), step_z(_mm_set1_ps(step_voxel.z)),
           last_x(_mm_set1_ps(float(voxel_grid.last_cell.x))), last_y(_mm_set1_ps(float(voxel_grid.last_cell.y))),
           last_z(_mm_set1_ps(float(voxel_grid.last_cell.z))),
           stride_y(_mm_set1_epi32(int(voxel_grid.stride_y))), stride_z(_mm_set1_epi32(int(voxel_grid.stride_z))) {}
 
-    // Full steps k .. k + 3 (all before the residual step): bit l of the result says whether sample
-    // k + l's voxel cell may show (eq. 5); when any may, values[0..3] get all four trilinear values.
-    unsigned at(int k, float values[4]) const {
+    // Full steps k .. k + 3 (all before the residual step): index[l] gets sample k + l's voxel cell,
+    // and bit l of the result says whether may_show(index[l]) holds (composite: the cell's bit, eq. 5;
+    // MIP: its largest voxel can beat the maximum so far, eq. 8); when any bit is set, values[0..3]
+    // get all four trilinear values.
+    template <class MayShow>
+    unsigned at(int k, MayShow&& may_show_cell, int index[4], float values[4]) const {
         // [quote:four_samples] four samples' positions, cells, bits and trilinear values, one per lane
         // Positions, as MarchSamples::position: entry + (k + 1/2) step, k + 1/2 exact in float.
         const __m128 k_half = _mm_add_ps(_mm_cvtepi32_ps(_mm_setr_epi32(k, k + 1, k + 2, k + 3)), _mm_set1_ps(0.5f));
@@ -68,11 +70,10 @@ struct FourSamples {
         const __m128i j = _mm_cvttps_epi32(_mm_min_ps(p_y, last_y));
         const __m128i k_cell = _mm_cvttps_epi32(_mm_min_ps(p_z, last_z));
         // Their indices i + nx (j + ny k), four at a time in 32 bits (main() checks that they fit).
-        alignas(16) int index[4];
-        _mm_store_si128(reinterpret_cast<__m128i*>(index),
-                        _mm_add_epi32(i, _mm_add_epi32(times(j, stride_y), times(k_cell, stride_z))));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(index),
+                         _mm_add_epi32(i, _mm_add_epi32(times(j, stride_y), times(k_cell, stride_z))));
         unsigned may_show = 0;
-        for (int lane = 0; lane < 4; ++lane) may_show |= unsigned(bits.may_show(index[lane])) << lane;
+        for (int lane = 0; lane < 4; ++lane) may_show |= unsigned(bool(may_show_cell(index[lane]))) << lane;
         if (may_show == 0) return 0;   // none can show: no voxel read
         // The weights and the seven lerps, as linear_in_cell, four at a time.
         const __m128 f_x = _mm_sub_ps(p_x, _mm_cvtepi32_ps(i));
@@ -161,8 +162,9 @@ struct FourSamples {
     // [/quote:four_lookups]
 #else
     static constexpr bool available = false;
-    FourSamples(const VoxelGrid<T>&, const VisibleCellBits&, const VoxelRay&, glm::vec3) {}
-    unsigned at(int, float*) const { return 0; }
+    FourSamples(const VoxelGrid<T>&, const VoxelRay&, glm::vec3) {}
+    template <class MayShow>
+    unsigned at(int, MayShow&&, int*, float*) const { return 0; }
     void lookup(const TransferTable&, const float*, unsigned, glm::vec4*) const {}
     bool composite(const glm::vec4*, unsigned, float, int, glm::vec4&, int&, int&, int&) const { return true; }
 #endif

@@ -6,12 +6,14 @@
 //    of cells that cannot change its pixel: for composite, where the transfer function is zero
 //    over the whole range; for MIP, where no value exceeds the maximum so far (docs/06, eq. 1-2);
 //    across boxes of such cells it leaps (eq. 3); inside the cells it samples, chapter 04's test
-//    of each sample's voxel cell, as one bit per cell (eq. 5); and each ray starts and stops where
-//    it can first and last meet a cell to sample, from the cells' boxes drawn into the image
-//    (common/ray_bounds.h, eq. 6); from there (or, without bounds, once a ray has met the object)
-//    it steps sample by sample, and walks again only after a run of samples that cannot show
-//    (eq. 7, 7'), four samples at a time in SSE2's lanes ("Four samples at a time", four_samples.h).  No sample moves, so the
-//    image is chapter 04's bit for bit (chapter 05's with --jitter off, for MIP with --refine-peak off);
+//    of each sample's voxel cell, as one bit per cell (eq. 5; for MIP, a byte: eq. 8); and each
+//    ray starts and stops where it can first and last meet a cell to sample, from the cells' boxes
+//    drawn into the image (common/ray_bounds.h, eq. 6); from there (or, without bounds, once a ray
+//    has met the object) it steps sample by sample, and walks again only after a run of samples
+//    that cannot show (eq. 7, 7'; MIP does not walk at all between its bounds, eq. 8'), four
+//    samples at a time in SSE2's lanes ("Four samples at a time", four_samples.h).  No sample
+//    moves, so the image is chapter 04's bit for bit (chapter 05's with --jitter off, for MIP with
+//    --refine-peak off);
 //  * early ray termination, as in chapter 04; for MIP, once the maximum reaches white;
 //  * threads on tiles of 32 x 32 pixels instead of rows (docs/06, "Tiles");
 //  * and one thing for accuracy, bought cheaply: MIP's peak refined by two more samples a quarter
@@ -50,7 +52,7 @@ struct Settings {
     std::string skip = "leap";             // leap: cells, and leaps across empty boxes | cells | off
     std::string ray_bounds = "on";         // on: each ray only between its first and last cell to sample (eq. 6)
     std::string after_hit = "samples";     // samples: after a ray's first hit, sample by sample (eq. 7) | cells
-    std::string approach = "step";         // step: with ray bounds, sample by sample from where they begin (eq. 7') | walk
+    std::string approach = "step";         // step: with ray bounds, sample by sample from where they begin (eq. 7', 8') | walk
     std::string simd = "on";               // on: sample by sample, four at a time in SSE2 lanes | off: one at a time
     int cell_voxels = 4;                   // macro cell side, voxels (docs/06, "Cell size")
     std::string tiles = "on";              // on: threads take square tiles | off: rows, as chapter 04
@@ -75,6 +77,7 @@ struct RayContext {
     const std::vector<std::uint8_t>& visible;   // per macro cell: the table shows some value in it
     const std::vector<std::uint8_t>* distance;  // per cell: cells to the nearest one to sample; or none
     const VisibleCellBits* voxel_cells;         // per voxel cell: may a sample in it show? or none
+    const CellMaxLevels* cell_levels;           // --ray max: per voxel cell, its largest voxel's level (eq. 8); or none
     bool step_after_hit;           // after a ray's first sample that may show: sample by sample (eq. 7)
     bool step_from_bounds;         // and from where the ray's bounds begin, without walking to the hit (eq. 7')
     bool skip;                     // false: no cell is skipped (for comparison)
@@ -149,11 +152,13 @@ template <class Sample, class CellOf, class T>
                               : steps.count;
         int k = k_hit, misses = 0;
         if (grid) {   // four at a time while four full steps are left; the same tests, in the same order
-            const FourSamples<T> four(*grid, *context.voxel_cells, ray, steps.step_voxel);
+            const FourSamples<T> four(*grid, ray, steps.step_voxel);
             const int k_four_end = std::min(k_end, steps.steps.full_steps) - 3;   // k + 3 a full step
+            auto cell_may_show = [&](int cell) { return context.voxel_cells->may_show(cell); };   // eq. 5
             while (k < k_four_end && misses < kWalkAgain && !opaque) {
+                int cells[4];
                 alignas(16) float values[4];
-                const unsigned may_show = four.at(k, values);
+                const unsigned may_show = four.at(k, cell_may_show, cells, values);
                 if (may_show == 0) {                  // four misses (or as many as reach kWalkAgain)
                     const int n = std::min(4, kWalkAgain - misses);
                     misses += n, k += n;
@@ -181,34 +186,72 @@ template <class Sample, class CellOf, class T>
 }
 // [/quote:skipping_loop]
 
-// ---- maximum intensity projection over the cells that can raise it (docs/06, eq. 2) --------------
+// ---- maximum intensity projection over the cells that can raise it (docs/06, eq. 2, 8) -----------
 // The pixel is the grey of the largest value, clamped to the window: a cell whose largest value
 // is no more than the maximum so far, or than the window's black, cannot change it; once the
-// maximum reaches the window's white, nothing can.
-template <class Sample>
-[[gnu::flatten]] float cast_max(const RayContext& context, const VoxelRay& ray, WalkRange range, Sample&& sample, int& samples) {
+// maximum reaches the window's white, nothing can.  That holds for the macro cells the walk skips
+// (eq. 2) and for each sample's voxel cell, whose largest voxel is kept as a byte, its level in
+// the window (CellMaxLevels, common/cell_max.h; eq. 8).  With ray bounds (eq. 6) the ray goes
+// sample by sample between them, testing each voxel cell, four samples at a time (eq. 8'): no walk.
+// Either way the samples that can raise the maximum are taken, in order, so the image is the same.
+template <class Sample, class CellOf, class T>
+[[gnu::flatten]] float cast_max(const RayContext& context, const VoxelRay& ray, WalkRange range, Sample&& sample,
+                                CellOf&& cell_of, const VoxelGrid<T>* grid, int& samples) {
     float max_value = -INFINITY;
     int k_max = -1;                             // the first sample that reached max_value
     int read = 0;                               // samples read
     const MarchSamples steps(ray, context.step_mm);
-    const std::vector<float>& cell_max = context.cells->value_max;
-    march_skipping(*context.cells, steps, [&](std::size_t cell) {
-        return context.skip && rounded_up(cell_max[cell]) <= std::max(max_value, context.window.lo);
-    }, [&](int k_begin, int k_end) {
-        for (int k = k_begin; k < k_end; ++k, ++read) {
-            const float value = sample(steps.position(k));
-            if (value > max_value) { max_value = value; k_max = k; }
+    const CellMaxLevels* levels = context.cell_levels;   // or none (--skip off)
+    int beaten_level = levels ? levels->below(context.window.lo) : -1;   // voxel cells up to this level cannot beat max_value
+    bool white = false;                         // the maximum has reached white: the pixel is final
+    // [quote:mip_loop] MIP: each voxel cell against the maximum so far (eq. 8), sample by sample between the bounds (eq. 8')
+    auto may_beat = [&](std::ptrdiff_t cell) { return !levels || levels->level(cell) > beaten_level; };   // eq. 8
+    auto take_value = [&](int k, float value) {   // sample k, read: a new maximum?
+        ++read;
+        if (!(value > max_value)) return;
+        max_value = value, k_max = k;
+        if (levels) beaten_level = levels->below(std::max(max_value, context.window.lo));
+        white = context.skip && max_value >= context.window.hi;
+    };
+    auto take_sample = [&](int k) {
+        const glm::vec3 p = steps.position(k);
+        const auto cell = cell_of(p);
+        if (may_beat(cell.index)) take_value(k, sample(p, cell));
+    };
+    if (context.step_from_bounds && levels && std::isfinite(range.t_end)) {
+        // Sample by sample from where the ray's bounds begin to where they end, as composite does (eq. 7').
+        int k = std::max(0, int(std::max(range.t_begin, 0.0f) / context.step_mm - 0.5f));
+        const int k_end = std::min(steps.count, int(std::max(range.t_end, 0.0f) / context.step_mm + 1.5f));
+        if (grid) {   // four at a time while four full steps are left; the same tests, in the same order
+            const FourSamples<T> four(*grid, ray, steps.step_voxel);
+            for (const int k_four_end = std::min(k_end, steps.steps.full_steps) - 3; k < k_four_end && !white; k += 4) {
+                int cells[4];
+                alignas(16) float values[4];
+                if (four.at(k, may_beat, cells, values) == 0) continue;   // none can beat the maximum: no voxel read
+                for (int lane = 0; lane < 4 && !white; ++lane)   // in order: the maximum may rise in between
+                    if (may_beat(cells[lane])) take_value(k + lane, values[lane]);
+            }
         }
-        return !(context.skip && max_value >= context.window.hi);   // white: the pixel is final
-    }, context.distance, range.t_begin, range.t_end);
+        for (; k < k_end && !white; ++k) take_sample(k);
+        // [/quote:mip_loop]
+    } else {   // walk the macro cells, skipping those that cannot beat the maximum (eq. 2)
+        const std::vector<float>& cell_max = context.cells->value_max;
+        march_skipping(*context.cells, steps, [&](std::size_t cell) {
+            return context.skip && rounded_up(cell_max[cell]) <= std::max(max_value, context.window.lo);
+        }, [&](int k_begin, int k_end) {
+            for (int k = k_begin; k < k_end && !white; ++k) take_sample(k);
+            return !white;
+        }, context.distance, range.t_begin, range.t_end);
+    }
     // [quote:refine_peak] the peak between two samples (docs/06, eq. 4)
     // The ray's true maximum lies up to half a step from its brightest sample.  Two more samples, a
     // quarter step before and after it, put one sample within an eighth of a step of the peak.
     // Only inside the window: at or beyond white, or at or below black, the grey is clamped.
     if (context.refine_peak && k_max >= 0 && context.window.lo < max_value && max_value < context.window.hi) {
         const glm::vec3 quarter_step = (0.25f * steps.length_mm(k_max)) * ray.direction_voxel;
-        max_value = std::max({max_value, sample(steps.position(k_max) - quarter_step),
-                              sample(steps.position(k_max) + quarter_step)});
+        auto sample_at = [&](glm::vec3 p) { return sample(p, cell_of(p)); };
+        max_value = std::max({max_value, sample_at(steps.position(k_max) - quarter_step),
+                              sample_at(steps.position(k_max) + quarter_step)});
         read += 2;
     }
     // [/quote:refine_peak]
@@ -267,12 +310,13 @@ int main(int argc, char** argv) {
                    std::to_string(kWalkAgain) + " in a row that cannot show (eq. 7; the image is the same); "
                    "cells: keep walking the macro cells")
         ->check(CLI::IsMember({"samples", "cells"}))->capture_default_str();
-    app.add_option("--approach", settings.approach, "composite, --after-hit samples, with ray bounds: step: a ray goes "
-                   "sample by sample from where its bounds begin, as after a hit (eq. 7'; the image is the same); "
-                   "walk: it walks the macro cells to its first sample that may show")
+    app.add_option("--approach", settings.approach, "with ray bounds (composite: and --after-hit samples): step: a ray goes "
+                   "sample by sample from where its bounds begin, as after a hit (eq. 7'; MIP: to where they end, "
+                   "eq. 8'; the image is the same); walk: it walks the macro cells to its first sample that may show "
+                   "(MIP: all the way)")
         ->check(CLI::IsMember({"step", "walk"}))->capture_default_str();
-    app.add_option("--simd", settings.simd, std::string("composite, --interp linear: on: after a ray's first hit, four samples at "
-                   "a time in SSE2's lanes (the image is the same") + (FourSamples<float>::available ? "" : "; not on this processor: one at a time") +
+    app.add_option("--simd", settings.simd, std::string("--interp linear: on: sample by sample (composite: after a ray's first hit; "
+                   "MIP: with --approach step), four samples at a time in SSE2's lanes (the image is the same") + (FourSamples<float>::available ? "" : "; not on this processor: one at a time") +
                    "); off: one at a time")
         ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
     app.add_option("--cell", settings.cell_voxels, "macro cell side, voxels")->check(CLI::Range(1, 256))->capture_default_str();
@@ -313,6 +357,8 @@ int main(int argc, char** argv) {
         // one bit per cell for this table (common/cell_max.h; docs/06, eq. 5).
         const bool use_voxel_cells = !mip && settings.skip != "off";
         const VisibleCellBits voxel_cells = use_voxel_cells ? VisibleCellBits(volume, table.invisible_below) : VisibleCellBits();
+        const bool use_cell_levels = mip && settings.skip != "off";
+        const CellMaxLevels cell_levels = use_cell_levels ? CellMaxLevels(volume, window.lo, window.hi) : CellMaxLevels();
         // The border of the sampled cells, whose boxes each frame draws into the image (eq. 6).
         // Only where cells are skipped: the bounds say where skipped cells are.
         const bool use_ray_bounds = settings.ray_bounds == "on" && settings.skip != "off";
@@ -320,8 +366,9 @@ int main(int argc, char** argv) {
         const RayContext context{step_mm, &table,
                                  settings.ert_epsilon > 0.0f ? 1.0f - settings.ert_epsilon : INFINITY,
                                  &cells, visible, settings.skip == "leap" ? &distance : nullptr,
-                                 use_voxel_cells ? &voxel_cells : nullptr, use_voxel_cells && settings.after_hit == "samples",
-                                 use_voxel_cells && settings.after_hit == "samples" && use_ray_bounds && settings.approach == "step",
+                                 use_voxel_cells ? &voxel_cells : nullptr, use_cell_levels ? &cell_levels : nullptr,
+                                 use_voxel_cells && settings.after_hit == "samples",
+                                 (mip || (use_voxel_cells && settings.after_hit == "samples")) && use_ray_bounds && settings.approach == "step",
                                  settings.skip != "off", window, settings.refine_peak == "on"};
 
         // ---- the camera -----------------------------------------------------------------------
@@ -350,8 +397,7 @@ int main(int argc, char** argv) {
                 glm::vec4 pixel(0.0f);                               // background: black
                 int samples = 0;
                 if (ray.hit && mip) {
-                    auto sample_at = [&](glm::vec3 p) { return sample(p, cell_of(p)); };
-                    const float value = cast_max(context, ray, range, sample_at, samples);
+                    const float value = cast_max(context, ray, range, sample, cell_of, grid, samples);
                     if (ray.length_mm > 0.0f) pixel = glm::vec4(glm::vec3(window.grey(value)), 1.0f);   // has steps
                 } else if (ray.hit) {
                     pixel = cast_ray(context, ray, range, sample, cell_of, grid, samples);
@@ -371,7 +417,7 @@ int main(int argc, char** argv) {
             visit_voxels(volume, [&](const auto* voxels) {
                 const VoxelGrid grid(volume, voxels);
                 auto cell_of = [&](glm::vec3 p) { return grid.cell_in_box(p); };   // the voxel cell
-                const bool four_at_a_time = settings.simd == "on" && FourSamples<float>::available && context.step_after_hit &&
+                const bool four_at_a_time = settings.simd == "on" && FourSamples<float>::available && (context.step_after_hit || mip) &&
                                             volume.voxel_count() <= std::size_t(INT32_MAX);   // its lanes' indices are 32-bit
                 if (settings.interpolation == "linear")
                     render_with([&](glm::vec3 p, auto cell) { return grid.linear_in_cell(p, cell); }, cell_of,

@@ -3,8 +3,8 @@
 //  * composite against chapter 04 and MIP (--refine-peak off) against chapter 05, on phantoms and the CT, over
 //    steps, reconstructions, views (a grazing one and one from inside the box) and cell sizes;
 //  * the same for --skip leap, cells and off, --tiles on and off, tile sides, 1 and 2 threads, with and
-//    without the ray bounds (--ray-bounds), walking or stepping after the first hit (--after-hit), and
-//    stepping four samples at a time or one (--simd);
+//    without the ray bounds (--ray-bounds), walking or stepping after the first hit (--after-hit) or from
+//    the bounds (--approach, composite and MIP), and stepping four samples at a time or one (--simd);
 //  * early termination stays within its bound, eps times the brightest colour;
 //  * refining MIP's peak brings it closer to the converged image and never darkens a pixel;
 //  * skipping really leaves samples out (the "samples" count), and bad options write no image.
@@ -71,16 +71,18 @@ std::vector<std::pair<std::vector<std::string>, std::string>> scenes_at_two_step
     return out;
 }
 
-// Every scene at two steps rendered with `option` set to `a` and to `b`: the same pixels, the same
-// count of samples read, and some samples read.
-void expect_same_pixels_and_samples_either_way(const std::string& option, const std::string& a, const std::string& b) {
-    for (const auto& [args, step] : scenes_at_two_steps()) {
+// Every scene at two steps, with `extra` arguments, rendered with `option` set to `a` and to `b`:
+// the same pixels, the same count of samples read (unless `same_count` is false), and some read.
+void expect_same_pixels_and_samples_either_way(const std::string& option, const std::string& a, const std::string& b,
+                                               const std::vector<std::string>& extra = {}, bool same_count = true) {
+    for (const auto& [scene_args, step] : scenes_at_two_steps()) {
+        const auto args = with(scene_args, extra);
         const std::string& volume = args[1];
         std::string output_a, output_b;
         const Image image_a = render_exr(kProgram, with(args, {option, a}), "either_a", &output_a);
         const Image image_b = render_exr(kProgram, with(args, {option, b}), "either_b", &output_b);
         EXPECT_TRUE(same_pixels(image_a, image_b)) << volume << " step " << step << ": " << option << " " << a << " / " << b;
-        EXPECT_EQ(samples_of(output_a), samples_of(output_b)) << volume << " step " << step << ": " << option;
+        if (same_count) EXPECT_EQ(samples_of(output_a), samples_of(output_b)) << volume << " step " << step << ": " << option;
         EXPECT_GT(samples_of(output_b), 0.0) << volume << ": " << option << " " << b;
     }
 }
@@ -211,17 +213,32 @@ TEST(Chapter06, FourSamplesAtATimeNeverChangeThePixels) {
     expect_same_pixels_and_samples_either_way("--simd", "off", "on");
 }
 
+// MIP with ray bounds goes sample by sample between them, testing each sample's voxel cell against
+// the maximum so far (eq. 8, 8'), four samples at a time: the image is the walk's (which tests the
+// macro cells first), on every scene at two steps, and the four lanes take the same samples as one
+// at a time.  (The walk's count differs a little: a macro cell's float maximum can skip a sample
+// that the voxel cell's level, rounded up to the next of 254 steps of the window, lets through.)
+// It fails for a build that takes the four lanes in reverse order (tried: where two lanes tie, the
+// later one becomes the peak that eq. 4 refines, and the probes land elsewhere); a build whose
+// levels round down instead of up fails MipIsChapter05WithoutJitterBitForBit instead (tried: both
+// approaches use the levels, so they agree with each other and not with chapter 05).
+TEST(Chapter06, MipSteppingAndFourLanesNeverChangeThePixels) {
+    expect_same_pixels_and_samples_either_way("--approach", "walk", "step", {"--ray", "max"}, false);
+    expect_same_pixels_and_samples_either_way("--simd", "off", "on", {"--ray", "max"});
+}
+
 // The ray bounds (eq. 6) only leave out samples the walk would skip: with and without them the
 // image is the same on every scene (a grazing view, the eye inside the box) and for both ray
 // functions, and on these scenes so is the count of samples interpolated (a walk restarted at
 // t_first can round a cell face differently and move a sample on it to the next cell: 5 of 6.5
-// million on the benchmark's MIP, docs/06; never a pixel).
+// million on the benchmark's MIP, docs/06; never a pixel).  Both walk (--approach walk): what
+// stepping from the bounds changes is compared on its own above.
 TEST(Chapter06, RayBoundsNeverChangeThePixels) {
     // (--skip cells with the bounds is compared with --skip off, which has none, above.)
     for (const auto& scene : scenes())
         for (const std::string ray : {"composite", "max"}) {
             std::string output_off, output_on;
-            const auto args = with(scene, {"--ray", ray, "--frames", "1"});
+            const auto args = with(scene, {"--ray", ray, "--frames", "1", "--approach", "walk"});
             const Image off = render_exr(kProgram, with(args, {"--ray-bounds", "off"}), "bounds_off", &output_off);
             const Image on = render_exr(kProgram, with(args, {"--ray-bounds", "on"}), "bounds_on", &output_on);
             EXPECT_TRUE(same_pixels(off, on)) << scene[1] << " " << ray;

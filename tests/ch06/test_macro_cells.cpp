@@ -318,3 +318,46 @@ TEST(MacroCells, VoxelCellBitsAreChapter04sTest) {
         }
     }
 }
+
+// MIP's voxel-cell levels (common/cell_max.h, CellMaxLevels; docs/06, eq. 8): every cell's level is
+// the smallest whose upper bound covers its largest voxel plus the interpolation slack, so no
+// trilinear sample in a cell exceeds upper(level); below(m) is the largest level whose bound is at
+// most m, so a cell at or below it never holds a sample above m; and both are tight (one level
+// less, or one more, would be wrong), over a window smaller than the data's range (levels 0 and
+// 255 occur) and for maxima across it.  Fails for levels rounded down (tried: without the upward
+// search) and for below() one level too high (tried): either would skip samples above the maximum.
+TEST(MacroCells, MipCellLevelsNeverHideASampleAboveTheMaximum) {
+    Volume v = make_volume("uniform", {37, 29, 19}, {1.0, 1.0, 1.0}, VoxelType::int16);   // values all across the window
+    std::mt19937 rng(11u);
+    for (std::size_t n = 0; n < v.voxel_count(); ++n) v.voxels<std::int16_t>()[n] = std::int16_t(-1000 + int(rng() % 2201));
+    v.update_value_range();
+    const float lo = 300.0f, hi = 1100.0f;
+    const CellMaxLevels levels(v, lo, hi);
+    const std::vector<float> largest = largest_voxel_per_cell(v);
+    const float slack = interpolation_slack(v);
+    const VoxelGrid grid(v, v.voxels<std::int16_t>());
+    int black = 0, above_white = 0;
+    for (int k = 0; k <= grid.last_cell.z; ++k)
+        for (int j = 0; j <= grid.last_cell.y; ++j)
+            for (int i = 0; i <= grid.last_cell.x; ++i) {
+                const std::ptrdiff_t cell = i + j * grid.stride_y + k * grid.stride_z;
+                const int q = levels.level(cell);
+                const float bound = largest[std::size_t(cell)] + slack;
+                ASSERT_GE(levels.upper(q), bound) << "cell " << cell;
+                if (q > 0) ASSERT_LT(levels.upper(q - 1), bound) << "cell " << cell << ": not the smallest level";
+                black += q == 0, above_white += q == 255;
+            }
+    EXPECT_GT(black, 0);
+    EXPECT_GT(above_white, 0);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (int n = 0; n < 2000; ++n) {
+        const float m = lo + u(rng) * (hi - lo);
+        const int q = levels.below(m);
+        ASSERT_LE(levels.upper(q), m) << m;
+        if (q < 254) ASSERT_GT(levels.upper(q + 1), m) << m << ": not the largest level";
+    }
+    for (int n = 0; n < 20000; ++n) {
+        const glm::vec3 p(u(rng) * float(v.dims.x - 1), u(rng) * float(v.dims.y - 1), u(rng) * float(v.dims.z - 1));
+        EXPECT_LE(grid.linear_in_box(p), levels.upper(levels.level(grid.cell_index_in_box(p))));
+    }
+}
