@@ -9,8 +9,8 @@
 //    of each sample's voxel cell, as one bit per cell (eq. 5; for MIP, a byte: eq. 8); and each
 //    ray starts and stops where it can first and last meet a cell to sample, from the cells' boxes
 //    drawn into the image (common/ray_bounds.h, eq. 6); from there (or, without bounds, once a ray
-//    has met the object) it steps sample by sample, and walks again only after a run of samples
-//    that cannot show (eq. 7, 7'; MIP does not walk at all between its bounds, eq. 8'), four
+//    has met the object) it steps sample by sample, and, without bounds, walks again after a run
+//    of samples that cannot show (eq. 7; between its bounds a ray does not walk at all, eq. 7', 8'), four
 //    samples at a time in SSE2's lanes ("Four samples at a time", four_samples.h).  No sample
 //    moves, so the image is chapter 04's bit for bit (chapter 05's with --jitter off, for MIP with
 //    --refine-peak off);
@@ -20,6 +20,7 @@
 //    step either side of the brightest one (eq. 4), halving the error of a given step.
 #include <algorithm>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -52,7 +53,7 @@ struct Settings {
     std::string skip = "leap";             // leap: cells, and leaps across empty boxes | cells | off
     std::string ray_bounds = "on";         // on: each ray only between its first and last cell to sample (eq. 6)
     std::string after_hit = "samples";     // samples: after a ray's first hit, sample by sample (eq. 7) | cells
-    std::string approach = "step";         // step: with ray bounds, sample by sample from where they begin (eq. 7', 8') | walk
+    std::string approach = "step";         // step: with ray bounds, sample by sample between them (eq. 7', 8') | walk
     std::string simd = "on";               // on: sample by sample, four at a time in SSE2 lanes | off: one at a time
     int cell_voxels = 4;                   // macro cell side, voxels (docs/06, "Cell size")
     std::string tiles = "on";              // on: threads take square tiles | off: rows, as chapter 04
@@ -126,6 +127,9 @@ template <class Sample, class CellOf, class T>
     // t_begin, where it can first meet a cell to sample: the bounds put it near the object, and
     // stepping there costs less than walking the cells to the first sample that may show (eq. 7').
     bool step_first = context.step_from_bounds && std::isfinite(range.t_end);
+    // From there it never walks again: four samples' bit tests at a time cost less than the walk's
+    // cells, even through the air of a cavity (eq. 7').  Otherwise it walks after kWalkAgain misses.
+    const int walk_again = step_first ? INT_MAX : kWalkAgain;
     for (bool opaque = false; !opaque;) {
         int k_hit = -1;                         // from this sample on, sample by sample
         if (step_first) {   // the first sample at or after t_begin, or one before it (a skipped one: it adds 0)
@@ -145,7 +149,7 @@ template <class Sample, class CellOf, class T>
             }, context.distance, t_walk, range.t_end);
         }
         if (k_hit < 0 || opaque) break;
-        // Sample by sample, up to t_end (the samples beyond are skipped ones), until kWalkAgain in a
+        // Sample by sample, up to t_end (the samples beyond are skipped ones), until walk_again in a
         // row cannot show: the ray has left the object, and walks again from the next sample on.
         const int k_end = std::isfinite(range.t_end)
                               ? std::min(steps.count, int(std::max(range.t_end, 0.0f) / context.step_mm + 1.5f))
@@ -155,22 +159,22 @@ template <class Sample, class CellOf, class T>
             const FourSamples<T> four(*grid, ray, steps.step_voxel);
             const int k_four_end = std::min(k_end, steps.steps.full_steps) - 3;   // k + 3 a full step
             auto cell_may_show = [&](int cell) { return context.voxel_cells->may_show(cell); };   // eq. 5
-            while (k < k_four_end && misses < kWalkAgain && !opaque) {
+            while (k < k_four_end && misses < walk_again && !opaque) {
                 int cells[4];
                 alignas(16) float values[4];
                 const unsigned may_show = four.at(k, cell_may_show, cells, values);
-                if (may_show == 0) {                  // four misses (or as many as reach kWalkAgain)
-                    const int n = std::min(4, kWalkAgain - misses);
+                if (may_show == 0) {                  // four misses (or as many as reach walk_again)
+                    const int n = std::min(4, walk_again - misses);
                     misses += n, k += n;
                     continue;
                 }
                 glm::vec4 rgba[4];                    // zero where a lane is not composited
                 four.lookup(*context.table, values, may_show, rgba);
-                opaque = !four.composite(rgba, may_show, context.opaque_alpha, kWalkAgain, in_front, k, misses, read);
+                opaque = !four.composite(rgba, may_show, context.opaque_alpha, walk_again, in_front, k, misses, read);
             }
             if (opaque) break;
         }
-        for (; k < k_end && misses < kWalkAgain; ++k) {   // one at a time
+        for (; k < k_end && misses < walk_again; ++k) {   // one at a time
             const glm::vec3 p = steps.position(k);
             const auto cell = cell_of(p);
             if (!context.voxel_cells->may_show(cell.index)) { ++misses; continue; }   // eq. 5, as above
@@ -311,9 +315,9 @@ int main(int argc, char** argv) {
                    "cells: keep walking the macro cells")
         ->check(CLI::IsMember({"samples", "cells"}))->capture_default_str();
     app.add_option("--approach", settings.approach, "with ray bounds (composite: and --after-hit samples): step: a ray goes "
-                   "sample by sample from where its bounds begin, as after a hit (eq. 7'; MIP: to where they end, "
-                   "eq. 8'; the image is the same); walk: it walks the macro cells to its first sample that may show "
-                   "(MIP: all the way)")
+                   "sample by sample from where its bounds begin to where they end, without walking (eq. 7', 8'; the "
+                   "image is the same); walk: it walks the macro cells to its first sample that may show, as without "
+                   "bounds (MIP: all the way)")
         ->check(CLI::IsMember({"step", "walk"}))->capture_default_str();
     app.add_option("--simd", settings.simd, std::string("--interp linear: on: sample by sample (composite: after a ray's first hit; "
                    "MIP: with --approach step), four samples at a time in SSE2's lanes (the image is the same") + (FourSamples<float>::available ? "" : "; not on this processor: one at a time") +
