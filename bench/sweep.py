@@ -250,12 +250,16 @@ def speedup_sweep(sweep):
         "max": [
             ("every sample (ch05 --jitter off)", "05_making_it_right", ["--ray", "max", "--jitter", "off"]),
             ("voxel-cell skipping (ch02)", "02_sampling", ["--ray", "max"]),
-            ("macro cells (ch06 --skip cells --ray-bounds off --tiles off)", "06_making_it_fast",
+            ("macro cells, and voxel-cell levels in them (ch06 --skip cells --ray-bounds off --tiles off)", "06_making_it_fast",
              ["--ray", "max", "--skip", "cells", "--refine-peak", "off", "--ray-bounds", "off", "--tiles", "off"]),
             ("+ leaping (ch06 --ray-bounds off --tiles off)", "06_making_it_fast",
              ["--ray", "max", "--refine-peak", "off", "--ray-bounds", "off", "--tiles", "off"]),
-            ("+ ray bounds (ch06 --tiles off)", "06_making_it_fast", ["--ray", "max", "--refine-peak", "off", "--tiles", "off"]),
-            ("+ tiles (ch06 --refine-peak off)", "06_making_it_fast", ["--ray", "max", "--refine-peak", "off"]),
+            ("+ ray bounds (ch06 --tiles off --approach walk)", "06_making_it_fast",
+             ["--ray", "max", "--refine-peak", "off", "--tiles", "off", "--approach", "walk"]),
+            ("+ tiles (ch06 --approach walk)", "06_making_it_fast", ["--ray", "max", "--refine-peak", "off", "--approach", "walk"]),
+            ("+ sample by sample between the bounds (ch06 --simd off)", "06_making_it_fast",
+             ["--ray", "max", "--refine-peak", "off", "--simd", "off"]),
+            ("+ four samples at a time (ch06 --refine-peak off)", "06_making_it_fast", ["--ray", "max", "--refine-peak", "off"]),
         ],
     }
     for ray, steps in runs.items():
