@@ -64,6 +64,16 @@ inline std::vector<glm::ivec3> border_cells(const MacroCells& cells, const std::
 struct WalkRange {
     float t_begin = 0.0f;
     float t_end = INFINITY;
+
+    // The samples to step through instead, by number (march()'s sample k sits at t = (k + 1/2) step):
+    // from the first at or after t_begin, or one before it, to one past the last before t_end, or
+    // one more.  The extra sample at each end is a skipped one (it adds nothing) kept against rounding.
+    struct Samples { int k_begin, k_end; };
+    Samples samples(float step_mm, int count) const {
+        const int k_begin = std::max(0, int(std::max(t_begin, 0.0f) / step_mm - 0.5f));
+        const int k_end = std::isfinite(t_end) ? std::min(count, int(std::max(t_end, 0.0f) / step_mm + 1.5f)) : count;
+        return {k_begin, k_end};
+    }
 };
 
 struct RayBounds {

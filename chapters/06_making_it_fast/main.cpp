@@ -130,11 +130,12 @@ template <class Sample, class CellOf, class T>
     // From there it never walks again: four samples' bit tests at a time cost less than the walk's
     // cells, even through the air of a cavity (eq. 7').  Otherwise it walks after kWalkAgain misses.
     const int walk_again = step_first ? INT_MAX : kWalkAgain;
+    const WalkRange::Samples between = range.samples(context.step_mm, steps.count);   // the samples between the bounds
     for (bool opaque = false; !opaque;) {
         int k_hit = -1;                         // from this sample on, sample by sample
         if (step_first) {   // the first sample at or after t_begin, or one before it (a skipped one: it adds 0)
             step_first = false;
-            k_hit = std::max(0, int(std::max(range.t_begin, 0.0f) / context.step_mm - 0.5f));
+            k_hit = between.k_begin;
         } else {   // walk the cells to the first sample that may show
             march_skipping(*context.cells, steps, [&](std::size_t cell) { return context.skip && !context.visible[cell]; },
                            [&](int k_begin, int k_end) {
@@ -151,9 +152,7 @@ template <class Sample, class CellOf, class T>
         if (k_hit < 0 || opaque) break;
         // Sample by sample, up to t_end (the samples beyond are skipped ones), until walk_again in a
         // row cannot show: the ray has left the object, and walks again from the next sample on.
-        const int k_end = std::isfinite(range.t_end)
-                              ? std::min(steps.count, int(std::max(range.t_end, 0.0f) / context.step_mm + 1.5f))
-                              : steps.count;
+        const int k_end = between.k_end;
         int k = k_hit, misses = 0;
         if (grid) {   // four at a time while four full steps are left; the same tests, in the same order
             const FourSamples<T> four(*grid, ray, steps.step_voxel);
@@ -224,8 +223,7 @@ template <class Sample, class CellOf, class T>
     };
     if (context.step_from_bounds && levels && std::isfinite(range.t_end)) {
         // Sample by sample from where the ray's bounds begin to where they end, as composite does (eq. 7').
-        int k = std::max(0, int(std::max(range.t_begin, 0.0f) / context.step_mm - 0.5f));
-        const int k_end = std::min(steps.count, int(std::max(range.t_end, 0.0f) / context.step_mm + 1.5f));
+        auto [k, k_end] = range.samples(context.step_mm, steps.count);
         if (grid) {   // four at a time while four full steps are left; the same tests, in the same order
             const FourSamples<T> four(*grid, ray, steps.step_voxel);
             for (const int k_four_end = std::min(k_end, steps.steps.full_steps) - 3; k < k_four_end && !white; k += 4) {
