@@ -1,7 +1,11 @@
 #!/usr/bin/env python3
 """Charts of the speed-vs-accuracy sweep (bench/sweep.py) for docs/speed_vs_accuracy.md.
 
-    /usr/bin/python3 bench/sweep_plot.py [--csv bench/sweep_results/sweep.csv] [--out docs/images]
+    /usr/bin/python3 bench/sweep_plot.py [--csv bench/sweep_results/sweep.csv ...] [--out docs/images]
+
+With several CSVs, a part (accuracy, ert, speedup, scaling, ch06) that a later file holds replaces
+that part of the earlier ones: a re-run of one part (`sweep.py --only speedup --csv NEW.csv`)
+charts beside the full run it updates.
 
 Writes sweep_pareto.png (error against time, one curve per method, the Pareto front),
 sweep_convergence.png (error against step, with O(h) and O(h^2) drawn), sweep_ert.png (error and
@@ -265,14 +269,19 @@ def plot_ch06(rows, out):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--csv", nargs="+", default=[os.path.join(REPO, "bench", "sweep_results", "sweep.csv")])
+    parser.add_argument("--csv", nargs="+", default=[os.path.join(REPO, "bench", "sweep_results", "sweep.csv")],
+                        help="sweep CSVs; a part in a later one replaces that part of the earlier ones")
     parser.add_argument("--out", default=os.path.join(REPO, "docs", "images"))
     args = parser.parse_args()
     rows = []
     for path in args.csv:
         if not os.path.exists(path):
             sys.exit("sweep_plot: %s: no such file (run bench/sweep.py first)" % path)
-        rows += read(path)
+        new_rows = read(path)
+        if not new_rows or "part" not in new_rows[0]:
+            sys.exit("sweep_plot: %s: no rows with a 'part' column (not a bench/sweep.py CSV)" % path)
+        replaced = {r["part"] for r in new_rows}   # a later file's parts replace the earlier files'
+        rows = [r for r in rows if r["part"] not in replaced] + new_rows
     os.makedirs(args.out, exist_ok=True)
     for plot in [plot_pareto, plot_convergence, plot_ert, plot_speedup, plot_scaling, plot_ch06]:
         path = plot(rows, args.out)
