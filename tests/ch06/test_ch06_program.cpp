@@ -82,7 +82,9 @@ void expect_same_pixels_and_samples_either_way(const std::string& option, const 
         const Image image_a = render_exr(kProgram, with(args, {option, a}), "either_a", &output_a);
         const Image image_b = render_exr(kProgram, with(args, {option, b}), "either_b", &output_b);
         EXPECT_TRUE(same_pixels(image_a, image_b)) << volume << " step " << step << ": " << option << " " << a << " / " << b;
-        if (same_count) EXPECT_EQ(samples_of(output_a), samples_of(output_b)) << volume << " step " << step << ": " << option;
+        if (same_count) {
+            EXPECT_EQ(samples_of(output_a), samples_of(output_b)) << volume << " step " << step << ": " << option;
+        }
         EXPECT_GT(samples_of(output_b), 0.0) << volume << ": " << option << " " << b;
     }
 }
