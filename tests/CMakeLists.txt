@@ -15,7 +15,9 @@ function(vr_add_gtest name)
     VR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     VR_CRANIUM_PATH="${CRANIUM_PATH}"
     VR_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABEL}" DISCOVERY_TIMEOUT 60)
+  # NO_PRETTY_VALUES: a parameterised test is named by its own name (Stability.FixHolds/SlabEdgeCases),
+  # without gtest's "# GetParam() = ..." appended, which would put heap addresses into test names.
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABEL}" DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 endfunction()
 
 vr_add_gtest(test_volume_file LABEL unit SOURCES test_volume_file.cpp LIBS ZLIB::ZLIB)

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,9 @@ struct StabilityCase {
     double bound;                            // the fix must stay at or below; naive must exceed
     std::function<double(bool fix)> error;
 };
+
+// How gtest prints a case (in --gtest_list_tests and in a failure): its name, not its bytes.
+inline void PrintTo(const StabilityCase& c, std::ostream* os) { *os << c.name; }
 
 // The cases, by topic (one .cpp each).
 std::vector<StabilityCase> geometry_cases();      // slab test, large coordinates, odd width,
