@@ -1,10 +1,30 @@
 #include "cli.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <stdexcept>
 
 #include "parallel_rows.h"
 #include "volume_source.h"
+
+namespace {
+
+// A finite number above 0.  (CLI11's PositiveNumber lets "nan" through, and words its error as a
+// range up to 1.8e308.)
+const CLI::Validator positive_number(
+    [](std::string& text) {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !std::isfinite(value) || !(value > 0.0))
+            return "'" + text + "' is not a positive number";
+        return std::string();
+    },
+    "POSITIVE");
+
+}  // namespace
 
 void add_common_options(CLI::App& app, CommonOptions& options, const std::string& chapter) {
     options.volume = default_volume_spec();
@@ -30,7 +50,7 @@ void add_common_options(CLI::App& app, CommonOptions& options, const std::string
                    "small values put the camera inside the volume)")
         ->check(CLI::Range(0.001, 100.0))->capture_default_str();
     app.add_option("--step", options.step_mm, "ray step, mm (default: half the smallest voxel spacing)")
-        ->check(CLI::PositiveNumber);
+        ->check(positive_number);
     app.add_option("--threads", options.threads, "worker threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
     app.add_option("--frames", options.frames,
@@ -56,8 +76,26 @@ int run_chapter(CLI::App& app, int argc, char** argv, const std::function<int()>
     }
 }
 
-double resolve_step_mm(const CommonOptions& options, double smallest_spacing_mm) {
-    return options.step_mm > 0.0 ? options.step_mm : 0.5 * smallest_spacing_mm;
+float resolve_step_mm(const CommonOptions& options, const Volume& volume) {
+    const double smallest_spacing_mm = std::min({volume.spacing_mm.x, volume.spacing_mm.y, volume.spacing_mm.z});
+    const double step_mm = options.step_mm > 0.0 ? options.step_mm : 0.5 * smallest_spacing_mm;
+    const float step_float = float(step_mm);   // the chapters march in float
+    char text[320];
+    if (!(step_float > 0.0f) || !std::isfinite(step_float)) {
+        std::snprintf(text, sizeof text, "--step %g mm: out of float's range (about 1e-38 to 3e38)", step_mm);
+        throw std::runtime_error(text);
+    }
+    // The longest ray through the box is its diagonal.
+    const double diagonal_mm = glm::length(volume.bounds_max_mm() - volume.bounds_min_mm());
+    if (diagonal_mm / double(step_float) > double(kMaxSamplesPerRay)) {
+        std::snprintf(text, sizeof text,
+                      "--step %g mm: a ray across %s (diagonal %.4g mm) would take %.3g samples, more than "
+                      "the %d a ray may take; the step must be at least %.3g mm",
+                      step_mm, volume.name.c_str(), diagonal_mm, diagonal_mm / double(step_float),
+                      kMaxSamplesPerRay, diagonal_mm / double(kMaxSamplesPerRay));
+        throw std::runtime_error(text);
+    }
+    return step_float;
 }
 
 int resolve_threads(const CommonOptions& options) {

@@ -10,6 +10,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "volume.h"
+
 struct CommonOptions {
     std::string volume;          // file path or built-in spec; default: the CT if present
     std::string out;             // image to write (.png or .exr); default: <chapter>.png
@@ -33,6 +35,12 @@ void add_common_options(CLI::App& app, CommonOptions& options, const std::string
 // bad option, a bad input file or any other failure, so that no image is written then.
 int run_chapter(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
-// The step actually used: --step, or half the smallest voxel spacing.
-double resolve_step_mm(const CommonOptions& options, double smallest_spacing_mm);
+// Most samples one ray may take: the chapters number them with an int (ray_steps, ray_march.h),
+// and their positions need k + 1/2 exact in float (2^23 and up are not).  A finer --step is an error, not a wrap-around.
+constexpr int kMaxSamplesPerRay = 1 << 22;
+
+// The step actually used: --step, or half the smallest voxel spacing of `volume`.  Throws (naming
+// --step) when it is no float number above 0, or when a ray across the volume's box would take
+// more than kMaxSamplesPerRay samples.
+float resolve_step_mm(const CommonOptions& options, const Volume& volume);
 int resolve_threads(const CommonOptions& options);

@@ -168,12 +168,11 @@ int main(int argc, char** argv) {
         // MIP's shortcut (eq. 8): the largest voxel of each cell, made once.
         const std::vector<float> cell_max =
             settings.ray == "max" && settings.skip ? largest_voxel_per_cell(volume) : std::vector<float>();
-        const double smallest_spacing = std::min({volume.spacing_mm.x, volume.spacing_mm.y, volume.spacing_mm.z});
         const RayContext context{settings.ray == "max" ? RayFunction::max
                                  : settings.ray == "min" ? RayFunction::min
                                  : settings.ray == "average" ? RayFunction::average
                                                              : RayFunction::first_hit,
-                                 float(resolve_step_mm(common, smallest_spacing)),
+                                 resolve_step_mm(common, volume),
                                  resolve_iso(settings.iso, volume), glm::vec3(1.0 / volume.spacing_mm),
                                  cell_max.empty() ? nullptr : cell_max.data(), interpolation_slack(volume)};
         const bool shaded = context.ray_function == RayFunction::first_hit;

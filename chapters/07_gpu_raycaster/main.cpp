@@ -305,7 +305,7 @@ int main(int argc, char** argv) {
         const Volume volume = open_volume(common.volume);
         const double smallest_spacing = std::min({volume.spacing_mm.x, volume.spacing_mm.y, volume.spacing_mm.z});
         Scene scene;
-        scene.step_mm = float(resolve_step_mm(common, smallest_spacing));
+        scene.step_mm = resolve_step_mm(common, volume);   // --step, or half the smallest spacing
         scene.ert_epsilon = settings.ert_epsilon;
         scene.grey = resolve_grey_window(settings.grey, volume);
         settings.tf = resolve_tf(settings.tf, volume);

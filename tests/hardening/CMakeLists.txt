@@ -62,10 +62,11 @@ foreach(number 01 02 03 04 05 06)
   vr_add_hardening_test(output.sigint_render.${chapter} atomic_output.sh
     ARGS $<TARGET_FILE:${chapter}> ${hardening_work}/output.sigint_render.${chapter} sigint_render
     TIMEOUT 300)
-  # Volumes that read but frame badly (a point or infinite box crashed ch02 and ch03): every
-  # chapter must refuse them in one line.  Chapter 01 runs every case above.
+  # Volumes that read but frame badly (a point or infinite box crashed ch02 and ch03), and steps
+  # too fine to count in an int or beyond float (they rendered black, silently): every chapter
+  # that marches must refuse them in one line.  Chapter 01 runs every case above.
   if(NOT number STREQUAL "01")
-    foreach(case single_voxel flat_axis tiny_spacing huge_spacing all_nan corrupt_gzip)
+    foreach(case single_voxel flat_axis tiny_spacing huge_spacing all_nan corrupt_gzip step_too_fine step_beyond_float)
       vr_add_hardening_test(bad_input.${chapter}.${case} bad_input.sh
         ARGS $<TARGET_FILE:${chapter}> ${hardening_work}/bad_input.${chapter}.${case} ${case})
     endforeach()
