@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -78,7 +79,11 @@ TransferFunction parse_transfer_function(const std::string& text, const std::str
         float v = 0.0f;
         try { v = std::stof(word, &used); } catch (const std::exception&) { used = 0; }
         if (used != word.size() || !std::isfinite(v)) fail(std::string(what) + " '" + word + "' is not a finite number");
-        if (v < lo || v > hi) fail(std::string(what) + " " + word + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        if (v < lo || v > hi) {
+            char range[64];   // %g: "[0, 1]", not std::to_string's "[0.000000, 1.000000]"
+            std::snprintf(range, sizeof range, "[%g, %g]", double(lo), double(hi));
+            fail(std::string(what) + " " + word + " is outside " + range);
+        }
         return v;
     };
     while (std::getline(lines, line)) {

@@ -53,7 +53,7 @@ std::string error_of(const std::string& text) {
 TEST(TransferFunction, BadFilesGetOneLineErrorsNamingFileAndLine) {
     EXPECT_NE(error_of("opacity 0 1\n").find("bad.tf: no 'colour"), std::string::npos);
     EXPECT_NE(error_of("colour 0 1 1 1\n").find("bad.tf: no 'opacity"), std::string::npos);
-    EXPECT_NE(error_of("opacity 0 1\ncolour 0 1 1 1\nopacity 10 2\n").find("bad.tf:3: opacity 2 is outside"), std::string::npos);
+    EXPECT_NE(error_of("opacity 0 1\ncolour 0 1 1 1\nopacity 10 2\n").find("bad.tf:3: opacity 2 is outside [0, 1]"), std::string::npos);
     EXPECT_NE(error_of("opacity 0 x\n").find("bad.tf:1: opacity 'x' is not a finite number"), std::string::npos);
     EXPECT_NE(error_of("opacity 0 nan\n").find("not a finite number"), std::string::npos);
     EXPECT_NE(error_of("opacity 10 1\nopacity 0 1\n").find("bad.tf:2: opacity points must be in increasing order"), std::string::npos);
