@@ -12,19 +12,43 @@
 
 namespace {
 
-// A finite number above 0.  (CLI11's PositiveNumber lets "nan" through, and words its error as a
-// range up to 1.8e308.)
+// The option's text as a number; false if it is not one (CLI11 then says so itself).
+bool read_number(const std::string& text, double& value) {
+    char* end = nullptr;
+    value = std::strtod(text.c_str(), &end);
+    return end != text.c_str() && *end == '\0';
+}
+
+}  // namespace
+
+const CLI::Validator finite_number(
+    [](std::string& text) {
+        double value = 0.0;
+        if (read_number(text, value) && !std::isfinite(value)) return "'" + text + "' is not a finite number";
+        return std::string();
+    },
+    "FINITE");
+
+// (CLI11's PositiveNumber lets "nan" through, and words its error as a range up to 1.8e308.)
 const CLI::Validator positive_number(
     [](std::string& text) {
-        char* end = nullptr;
-        const double value = std::strtod(text.c_str(), &end);
-        if (end == text.c_str() || *end != '\0' || !std::isfinite(value) || !(value > 0.0))
+        double value = 0.0;
+        if (!read_number(text, value) || !std::isfinite(value) || !(value > 0.0))
             return "'" + text + "' is not a positive number";
         return std::string();
     },
     "POSITIVE");
 
-}  // namespace
+CLI::Validator number_in(double lo, double hi) {
+    const CLI::Validator range = CLI::Range(lo, hi);
+    return CLI::Validator(
+        [range](std::string& text) {
+            double value = 0.0;
+            if (read_number(text, value) && std::isnan(value)) return "'" + text + "' is not a number";
+            return range(text);
+        },
+        range.get_description());
+}
 
 void add_common_options(CLI::App& app, CommonOptions& options, const std::string& chapter) {
     options.volume = default_volume_spec();
@@ -40,15 +64,15 @@ void add_common_options(CLI::App& app, CommonOptions& options, const std::string
     app.add_option("--height", options.height, "image height, pixels")
         ->check(CLI::Range(1, kMaxImageSide))->capture_default_str();
     app.add_option("--azimuth", options.azimuth_deg, "camera turn about +z, degrees (0 looks from +y)")
-        ->check(CLI::Range(-360.0, 360.0))->capture_default_str();
+        ->check(number_in(-360.0, 360.0))->capture_default_str();
     app.add_option("--elevation", options.elevation_deg, "camera lift towards +z, degrees")
-        ->check(CLI::Range(-90.0, 90.0))->capture_default_str();
+        ->check(number_in(-90.0, 90.0))->capture_default_str();
     app.add_option("--fov", options.fov_deg, "vertical field of view, degrees")
-        ->check(CLI::Range(1.0, 170.0))->capture_default_str();
+        ->check(number_in(1.0, 170.0))->capture_default_str();
     app.add_option("--distance", options.distance_scale,
                    "camera distance as a multiple of the fitting distance (< 1 moves in; "
                    "small values put the camera inside the volume)")
-        ->check(CLI::Range(0.001, 100.0))->capture_default_str();
+        ->check(number_in(0.001, 100.0))->capture_default_str();
     app.add_option("--step", options.step_mm, "ray step, mm (default: half the smallest voxel spacing)")
         ->check(positive_number);
     app.add_option("--threads", options.threads, "worker threads (default: all cores)")

@@ -26,6 +26,12 @@ struct CommonOptions {
     int frames = 0;              // > 0: time this many frames, print one JSON line
 };
 
+// Checks for numeric options.  CLI11 2.1's Range only compares, and every comparison with NaN is
+// false, so "--azimuth nan" passed it (and crashed the camera); these refuse NaN as well.
+extern const CLI::Validator finite_number;       // a number, not nan or +-inf
+extern const CLI::Validator positive_number;     // a finite number above 0
+CLI::Validator number_in(double lo, double hi);  // CLI::Range(lo, hi), and not nan
+
 // Largest image side accepted, pixels.
 constexpr int kMaxImageSide = 8192;
 

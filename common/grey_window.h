@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -18,7 +19,8 @@ struct GreyWindow {
     float grey(float value) const { return std::clamp((value - lo) / (hi - lo), 0.0f, 1.0f); }
 };
 
-// `option` is "" (the rule above) or "LO,HI" with LO < HI; throws std::invalid_argument otherwise.
+// `option` is "" (the rule above) or "LO,HI", finite, with LO < HI; throws std::invalid_argument
+// otherwise (0,inf would show every value black).
 inline GreyWindow resolve_grey_window(const std::string& option, const Volume& volume) {
     if (option.empty()) {
         if (volume.type == VoxelType::int16) return {0.0f, 2000.0f};
@@ -26,7 +28,8 @@ inline GreyWindow resolve_grey_window(const std::string& option, const Volume& v
     }
     GreyWindow window;
     char rest = 0;
-    if (std::sscanf(option.c_str(), "%f,%f%c", &window.lo, &window.hi, &rest) != 2 || !(window.lo < window.hi))
-        throw std::invalid_argument("--window '" + option + "': expected LO,HI with LO < HI");
+    if (std::sscanf(option.c_str(), "%f,%f%c", &window.lo, &window.hi, &rest) != 2 || !std::isfinite(window.lo) ||
+        !std::isfinite(window.hi) || !(window.lo < window.hi))
+        throw std::invalid_argument("--window '" + option + "': expected LO,HI, two finite numbers with LO < HI");
     return window;
 }

@@ -154,7 +154,8 @@ int main(int argc, char** argv) {
                    "such as the CT, in HU; the volume's value range otherwise)");
     app.add_option("--iso", settings.iso,
                    "first-hit threshold, data units (default: 300 on int16 data such as the CT, "
-                   "in HU; the middle of the value range otherwise)");
+                   "in HU; the middle of the value range otherwise)")
+        ->check(finite_number);
     app.add_flag_function("--no-skip", [&](std::int64_t) { settings.skip = false; },
                  "MIP: interpolate every sample, also where the cell cannot beat the maximum so far "
                  "(the same image, slower; for comparison)");

@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
                    "early ray termination: stop a ray once its opacity reaches 1 - EPS; the pixel then "
                    "differs by at most EPS times the brightest colour (default 1/512: below half an "
                    "8-bit level); 0: never stop early")
-        ->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
+        ->check(number_in(0.0, 1.0))->capture_default_str();
 
     return run_chapter(app, argc, argv, [&] {
         const CommonOptions& common = settings.common;

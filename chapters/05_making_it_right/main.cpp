@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
                    "early ray termination: stop a ray once its opacity reaches 1 - EPS; the pixel then "
                    "differs by at most EPS times the brightest colour (default 1/512: below half an "
                    "8-bit level); 0: never stop early")
-        ->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
+        ->check(number_in(0.0, 1.0))->capture_default_str();
 
     app.add_option("--jitter", settings.jitter,
                    "on: move each ray's samples by an offset hashed from its pixel (no wood grain; the "
@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
     app.add_option("--start-offset", settings.start_offset,
                    "with --jitter off: each step's sample at this fraction of the step, the same for every ray "
                    "(default 0.5: chapter 04's midpoints; 0 or 1: the steps' ends, a first-order rule; for comparison)")
-        ->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
+        ->check(number_in(0.0, 1.0))->capture_default_str();
     app.add_flag("--shade", settings.shade, "light each sample by Blinn-Phong with a headlight (composite)");
     app.add_flag("--preintegrate", settings.preintegrate,
                  "classify segments between samples by a pre-integrated 2D table (composite)");

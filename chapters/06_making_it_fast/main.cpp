@@ -298,7 +298,7 @@ int main(int argc, char** argv) {
                    "early ray termination: stop a ray once its opacity reaches 1 - EPS; the pixel then "
                    "differs by at most EPS times the brightest colour (default 1/512: below half an "
                    "8-bit level); 0: never stop early")
-        ->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
+        ->check(number_in(0.0, 1.0))->capture_default_str();
 
     app.add_option("--skip", settings.skip, "empty-space skipping (the image is the same): leap: cells, and "
                    "leaps across boxes of empty cells; cells: cell by cell; off: every sample")

@@ -268,13 +268,13 @@ int main(int argc, char** argv) {
     app.add_option("--ert", settings.ert_epsilon,
                    "early ray termination: stop a ray once its opacity reaches 1 - EPS (default 1/512); "
                    "0: only once it is exactly 1, which changes nothing")
-        ->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
+        ->check(number_in(0.0, 1.0))->capture_default_str();
     app.add_option("--interp", settings.interpolation, "reconstruction: linear (texture unit) or nearest (texelFetch)")
         ->check(CLI::IsMember({"nearest", "linear"}))->capture_default_str();
     app.add_option("--grey", settings.grey,
                    "LO,HI: the MIP's data values shown black and white, chapter 02's --window (default: "
                    "0,2000 on int16 data such as the CT; the value range otherwise)")
-        ->expected(2)->delimiter(',');
+        ->expected(2)->delimiter(',')->check(finite_number);
     app.add_option("--texture-format", settings.texture_format,
                    "auto: R8 / R16 (normalised) / R32F after the voxel type; r32f: always float")
         ->check(CLI::IsMember({"auto", "r32f"}))->capture_default_str();

@@ -62,11 +62,18 @@ foreach(number 01 02 03 04 05 06)
   vr_add_hardening_test(output.sigint_render.${chapter} atomic_output.sh
     ARGS $<TARGET_FILE:${chapter}> ${hardening_work}/output.sigint_render.${chapter} sigint_render
     TIMEOUT 300)
-  # Volumes that read but frame badly (a point or infinite box crashed ch02 and ch03), and steps
-  # too fine to count in an int or beyond float (they rendered black, silently): every chapter
-  # that marches must refuse them in one line.  Chapter 01 runs every case above.
+  # Volumes that read but frame badly (a point or infinite box crashed ch02 and ch03), steps
+  # too fine to count in an int or beyond float (they rendered black, silently), and NaN where a
+  # number is due (CLI11's Range lets it through; --azimuth nan crashed ch02-05): every
+  # chapter that marches must refuse them in one line, its own options too.  Chapter 01 runs
+  # every case above.
+  set(own_cases_02 nan_iso infinite_window)
+  set(own_cases_04 nan_ert)
+  set(own_cases_05 nan_ert nan_start_offset infinite_window)
+  set(own_cases_06 nan_ert infinite_window)
   if(NOT number STREQUAL "01")
-    foreach(case single_voxel flat_axis tiny_spacing huge_spacing all_nan corrupt_gzip step_too_fine step_beyond_float)
+    foreach(case single_voxel flat_axis tiny_spacing huge_spacing all_nan corrupt_gzip step_too_fine step_beyond_float
+                 nan_azimuth ${own_cases_${number}})
       vr_add_hardening_test(bad_input.${chapter}.${case} bad_input.sh
         ARGS $<TARGET_FILE:${chapter}> ${hardening_work}/bad_input.${chapter}.${case} ${case})
     endforeach()

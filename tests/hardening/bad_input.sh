@@ -26,10 +26,11 @@ nan_spacing negative_spacing rotated_axes duplicate_field nul_in_header header_n
 long_header_line corrupt_gzip truncated_gzip gzip_short missing_data_file data_file_folder
 detached_short_data raw_bad_name raw_wrong_length raw_single_voxel single_voxel flat_axis
 tiny_spacing huge_spacing all_nan bad_limit_variable
-width_too_large height_zero threads_zero negative_step nan_step unknown_option bad_spec out_bad_type
+width_too_large height_zero threads_zero negative_step nan_step nan_azimuth unknown_option bad_spec out_bad_type
 out_missing_folder"
-# Also step_too_fine and step_beyond_float, for the chapters that march (02 on; chapter 01 takes
-# no steps, so it has nothing to refuse there): tests/hardening/CMakeLists.txt runs them.
+# Also, for the chapters that march (02 on; tests/hardening/CMakeLists.txt runs them there):
+# step_too_fine and step_beyond_float (chapter 01 takes no steps), and each chapter's own numbers,
+# nan_ert, nan_iso, nan_start_offset and infinite_window.
 [ "$CASE" = list ] && { echo $CASES; exit 0; }
 
 fresh_dir "$WORK"
@@ -92,6 +93,11 @@ sizes: 2 2 2" "$EIGHT" ;;
   nan_step)             VOLUME=sphere:8; NAME=--step; set -- --step nan ;;
   step_too_fine)        VOLUME=sphere:8; NAME=--step; set -- --step 1e-9 ;;     # 3e11 samples a ray: int wrapped
   step_beyond_float)    VOLUME=sphere:8; NAME=--step; set -- --step 1e300 ;;    # inf as float: no sample
+  nan_azimuth)          VOLUME=sphere:8; NAME=--azimuth; set -- --azimuth nan ;;  # crashed ch02-05 (SIGSEGV)
+  nan_ert)              VOLUME=sphere:8; NAME=--ert; set -- --ert nan ;;          # ran, a threshold no comparison meets
+  nan_iso)              VOLUME=sphere:8; NAME=--iso; set -- --ray first-hit --iso nan ;;   # ran, no sample can reach it
+  nan_start_offset)     VOLUME=sphere:8; NAME=--start-offset; set -- --jitter off --start-offset nan ;;   # SIGSEGV
+  infinite_window)      VOLUME=sphere:8; NAME=--window; set -- --ray max --window 0,inf ;;   # all black
   unknown_option)       VOLUME=sphere:8; NAME=--colour-me-surprised; set -- --colour-me-surprised ;;
   bad_spec)             VOLUME=sphere:many; NAME=sphere:many ;;
   out_bad_type)         VOLUME=sphere:8; OUT="$WORK/out.bmp"; NAME=$OUT ;;
