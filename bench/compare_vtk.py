@@ -760,6 +760,13 @@ def main(argv):
         summaries, skipped, failures = measure(args, emit)
         machine["loadavg_end"] = [round(v, 2) for v in os.getloadavg()]
         emit({"kind": "machine_end", "loadavg_end": machine["loadavg_end"]})
+    if not summaries and not failures:
+        # Nothing ran (no selected row is built: a wrong --build-dir, say): the results of the
+        # last run stay as they were, rather than being replaced by a table of "not built".
+        os.remove(jsonl_path + ".tmp")
+        print("compare_vtk: error: nothing was measured (no selected row is built); %s and %s "
+              "left as they were" % (md_path, jsonl_path), file=sys.stderr)
+        return 2
     os.replace(jsonl_path + ".tmp", jsonl_path)
     text = markdown(args, machine, summaries, skipped, failures)
     with open(md_path, "w") as f:
@@ -774,9 +781,6 @@ def main(argv):
         print("compare_vtk: error: required rows not measured: %s" % ", ".join(missing),
               file=sys.stderr)
         return 3
-    if not summaries:
-        print("compare_vtk: nothing was measured (no selected row is built)", file=sys.stderr)
-        return 2 if not skipped else 0
     return 0
 
 

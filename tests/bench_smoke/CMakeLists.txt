@@ -24,6 +24,11 @@ if(Python3_Interpreter_FOUND)
       --rows ch01-plumbing --row "ch06-extra 06_* none none none --ert 0.01"
       --require ch01-plumbing,ch06-extra --build-dir ${CMAKE_BINARY_DIR} --volume ${CRANIUM_PATH}
       --results ${bench_out}/results_extra --work ${bench_out}/work_extra)
+  # A run that measures nothing (a wrong --build-dir) exits 2 and keeps the last results: it once
+  # replaced them with a table of "not built" and exited 0.
+  add_test(NAME bench.smoke_nothing_measured
+    COMMAND sh -c "rm -rf \"$1\" && mkdir -p \"$1\" && echo kept > \"$1/vtk_compare.md\" && \"$2\" \"$3\" --quick --no-vtk --rows ch01-plumbing --build-dir \"$1/no_build\" --volume \"$4\" --results \"$1\" --work \"$1/work\"; rc=$?; echo \"exit $rc\"; [ $rc -eq 2 ] && [ \"$(cat \"$1/vtk_compare.md\")\" = kept ] && [ ! -e \"$1/vtk_compare.jsonl\" ]"
+      sh ${bench_out}/results_nothing ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/compare_vtk.py ${CRANIUM_PATH})
   # bench/ab.py: variants side by side, and a variant that changes the picture is reported (exit 2).
   add_test(NAME bench.ab_smoke
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/ab.py --chapter 06_* --volume shepp-logan:48
@@ -46,7 +51,7 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/vtk_raw_image.py --raw-out ${bench_out}/raw.png)
   set_tests_properties(bench.vtk_raw_image_needs_peer PROPERTIES
     PASS_REGULAR_EXPRESSION "vtk_raw_image: give --peer PATH and --raw-out PATH")
-  set_tests_properties(bench.smoke bench.smoke_missing_vtk_peer bench.smoke_extra_row bench.ab_smoke
+  set_tests_properties(bench.smoke bench.smoke_missing_vtk_peer bench.smoke_extra_row bench.smoke_nothing_measured bench.ab_smoke
     bench.ab_reports_a_changed_image bench.vtk_display_model bench.vtk_raw_image_needs_peer
     PROPERTIES LABELS bench-smoke)
 endif()
