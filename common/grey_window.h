@@ -19,9 +19,11 @@ struct GreyWindow {
     float grey(float value) const { return std::clamp((value - lo) / (hi - lo), 0.0f, 1.0f); }
 };
 
-// `option` is "" (the rule above) or "LO,HI", finite, with LO < HI; throws std::invalid_argument
-// otherwise (0,inf would show every value black).
-inline GreyWindow resolve_grey_window(const std::string& option, const Volume& volume) {
+// `option` is "" (the rule above) or "LO,HI", finite, with LO < HI; throws std::invalid_argument,
+// naming `option_name`, otherwise (0,inf would show every value black).  Chapter 07 calls the
+// option --grey, since its --window opens a window.
+inline GreyWindow resolve_grey_window(const std::string& option, const Volume& volume,
+                                      const std::string& option_name = "--window") {
     if (option.empty()) {
         if (volume.type == VoxelType::int16) return {0.0f, 2000.0f};
         return {volume.value_min, std::max(volume.value_max, volume.value_min + 1e-6f)};
@@ -30,6 +32,6 @@ inline GreyWindow resolve_grey_window(const std::string& option, const Volume& v
     char rest = 0;
     if (std::sscanf(option.c_str(), "%f,%f%c", &window.lo, &window.hi, &rest) != 2 || !std::isfinite(window.lo) ||
         !std::isfinite(window.hi) || !(window.lo < window.hi))
-        throw std::invalid_argument("--window '" + option + "': expected LO,HI, two finite numbers with LO < HI");
+        throw std::invalid_argument(option_name + " '" + option + "': expected LO,HI, two finite numbers with LO < HI");
     return window;
 }

@@ -25,6 +25,7 @@
 #include "frame_timer.h"
 #include "gl_context.h"
 #include "gl_program.h"
+#include "grey_window.h"
 #include "image.h"
 #include "parallel_rows.h"
 #include "preintegration.h"
@@ -42,7 +43,7 @@ struct Settings {
     std::string tf;                        // preset or .tf file; "" = chapter 04's choice
     float ert_epsilon = 1.0f / 512.0f;     // stop at A >= 1 - epsilon; 0: only once A = 1 (docs/04, eq. 5)
     std::string interpolation = "linear";  // linear (the texture unit) | nearest (texelFetch)
-    std::vector<float> grey;               // LO,HI: MIP grey window, data units; {} = chapter 02's rule
+    std::string grey;                      // "LO,HI": MIP grey window, data units; "" = chapter 02's rule
     std::string texture_format = "auto";   // auto: R8 / R16 / R32F by voxel type | r32f
     std::string skip = "on";               // empty-space skipping by macro cells: on | off (same image)
     bool window = false;                   // open a GLFW window instead of rendering headless
@@ -52,19 +53,6 @@ struct Settings {
     bool preintegrate = false;             // --preintegrate: chapter 05's 2D table (docs/05, eq. 5-6)
     float gradient_floor = 1e-3f;          // no shading below this |gradient|: value range per voxel (chapter 05's)
 };
-
-// The MIP grey window, chapter 02's rule: the CT (int16, HU) gets the benchmark's 0..2000 HU,
-// any other volume its own value range.
-struct GreyWindow { float lo, hi; };
-
-GreyWindow resolve_grey_window(const std::vector<float>& option, const Volume& volume) {
-    if (option.size() == 2) {
-        if (!(option[0] < option[1])) throw std::invalid_argument("--grey: expected LO,HI with LO < HI");
-        return {option[0], option[1]};
-    }
-    if (volume.type == VoxelType::int16) return {0.0f, 2000.0f};
-    return {volume.value_min, volume.value_max > volume.value_min ? volume.value_max : volume.value_min + 1.0f};
-}
 
 // The transfer function, chapter 04's rule: ct-bone on the CT (int16, HU), data/tf/phantom.tf
 // (values in [0, 1]) on anything else.
@@ -273,8 +261,7 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"nearest", "linear"}))->capture_default_str();
     app.add_option("--grey", settings.grey,
                    "LO,HI: the MIP's data values shown black and white, chapter 02's --window (default: "
-                   "0,2000 on int16 data such as the CT; the value range otherwise)")
-        ->expected(2)->delimiter(',')->check(finite_number);
+                   "0,2000 on int16 data such as the CT; the value range otherwise)");
     app.add_option("--texture-format", settings.texture_format,
                    "auto: R8 / R16 (normalised) / R32F after the voxel type; r32f: always float")
         ->check(CLI::IsMember({"auto", "r32f"}))->capture_default_str();
@@ -307,7 +294,7 @@ int main(int argc, char** argv) {
         Scene scene;
         scene.step_mm = resolve_step_mm(common, volume);   // --step, or half the smallest spacing
         scene.ert_epsilon = settings.ert_epsilon;
-        scene.grey = resolve_grey_window(settings.grey, volume);
+        scene.grey = resolve_grey_window(settings.grey, volume, "--grey");   // chapter 02's rule (common/grey_window.h)
         settings.tf = resolve_tf(settings.tf, volume);
         const TransferFunction tf = load_transfer_function(settings.tf);
         scene.table = make_table(tf, volume, scene.step_mm);
