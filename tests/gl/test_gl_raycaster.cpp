@@ -789,7 +789,7 @@ TEST_F(Ch07, AnUnexpectedRendererIsAnError) {
 TEST_F(Ch07, BadOptionsAreOneLineErrors) {
     const std::string image = test_output_path("bad.png");
     const std::vector<std::vector<std::string>> cases = {
-        {"--grey", "2000,0"}, {"--window-frames", "3"}, {"--tf", "/no/such.tf"}, {"--volume", "/no/such.nrrd"},
+        {"--grey", "2000,0"}, {"--grey", "0,inf"}, {"--azimuth", "nan"}, {"--step", "1e-9"}, {"--window-frames", "3"}, {"--tf", "/no/such.tf"}, {"--volume", "/no/such.nrrd"},
         {"--ray", "sum"}, {"--window", "--frames", "3"}, {"--jitter", "maybe"}};
     for (const auto& bad : cases) {
         const ProgramResult result = run_program(kCh07, std::vector<std::string>{"--volume", "sphere:16", "--out", image} + bad);
