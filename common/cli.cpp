@@ -1,6 +1,7 @@
 #include "cli.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -103,22 +104,24 @@ int run_chapter(CLI::App& app, int argc, char** argv, const std::function<int()>
 float resolve_step_mm(const CommonOptions& options, const Volume& volume) {
     const double smallest_spacing_mm = std::min({volume.spacing_mm.x, volume.spacing_mm.y, volume.spacing_mm.z});
     const double step_mm = options.step_mm > 0.0 ? options.step_mm : 0.5 * smallest_spacing_mm;
-    const float step_float = float(step_mm);   // the chapters march in float
-    char text[320];
-    if (!(step_float > 0.0f) || !std::isfinite(step_float)) {
-        std::snprintf(text, sizeof text, "--step %g mm: out of float's range (about 1e-38 to 3e38)", step_mm);
-        throw std::runtime_error(text);
-    }
+    auto g = [](const char* format, double value) {   // one number as text
+        char text[32];
+        std::snprintf(text, sizeof text, format, value);
+        return std::string(text);
+    };
+    // The chapters march in float: the step must be one (checked before the conversion, which
+    // would be undefined beyond float's range).
+    if (!(step_mm >= double(FLT_MIN) && step_mm <= double(FLT_MAX)))
+        throw std::runtime_error("--step " + g("%g", step_mm) + " mm: out of float's range (about 1e-38 to 3e38)");
+    const float step_float = float(step_mm);
     // The longest ray through the box is its diagonal.
     const double diagonal_mm = glm::length(volume.bounds_max_mm() - volume.bounds_min_mm());
-    if (diagonal_mm / double(step_float) > double(kMaxSamplesPerRay)) {
-        std::snprintf(text, sizeof text,
-                      "--step %g mm: a ray across %s (diagonal %.4g mm) would take %.3g samples, more than "
-                      "the %d a ray may take; the step must be at least %.3g mm",
-                      step_mm, volume.name.c_str(), diagonal_mm, diagonal_mm / double(step_float),
-                      kMaxSamplesPerRay, diagonal_mm / double(kMaxSamplesPerRay));
-        throw std::runtime_error(text);
-    }
+    if (diagonal_mm / double(step_float) > double(kMaxSamplesPerRay))
+        throw std::runtime_error("--step " + g("%g", step_mm) + " mm: a ray across " + volume.name + " (diagonal " +
+                                 g("%.4g", diagonal_mm) + " mm) would take " + g("%.3g", diagonal_mm / double(step_float)) +
+                                 " samples, more than the " + std::to_string(kMaxSamplesPerRay) +
+                                 " a ray may take; the step must be at least " +
+                                 g("%.3g", diagonal_mm / double(kMaxSamplesPerRay)) + " mm");
     return step_float;
 }
 
