@@ -42,6 +42,12 @@ if(TARGET ch01_rays_and_boxes)
     ARGS ${ch01} ${hardening_work}/output.sigint_write sigint_write TIMEOUT 300)
 endif()
 
+# Each marching chapter's own number options, for its bad_input cases below.
+set(own_cases_02 nan_iso infinite_window)
+set(own_cases_04 nan_ert)
+set(own_cases_05 nan_ert nan_start_offset infinite_window)
+set(own_cases_06 nan_ert infinite_window)
+
 # ---- every CPU chapter that exists: determinism, and SIGINT during a long render -----------------
 # Chapters 01-06 run on the CPU; chapter NN's target is chNN_<folder name without NN_>.
 foreach(number 01 02 03 04 05 06)
@@ -66,11 +72,7 @@ foreach(number 01 02 03 04 05 06)
   # too fine to count in an int or beyond float (they rendered black, silently), and NaN where a
   # number is due (CLI11's Range lets it through; --azimuth nan crashed ch02-05): every
   # chapter that marches must refuse them in one line, its own options too.  Chapter 01 runs
-  # every case above.
-  set(own_cases_02 nan_iso infinite_window)
-  set(own_cases_04 nan_ert)
-  set(own_cases_05 nan_ert nan_start_offset infinite_window)
-  set(own_cases_06 nan_ert infinite_window)
+  # every case above; own_cases_NN (above the loop) are chapter NN's own options.
   if(NOT number STREQUAL "01")
     foreach(case single_voxel flat_axis tiny_spacing huge_spacing all_nan corrupt_gzip step_too_fine step_beyond_float
                  nan_azimuth ${own_cases_${number}})
