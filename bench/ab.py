@@ -15,6 +15,11 @@ goes to stderr.
 Example (from the repository root; docs/06, "Tiles"):
   /usr/bin/python3 bench/ab.py --build-dir build/release --chapter '06_*' --steps 1.0 --views 5 \\
       --variant '8 x 8=--tile-pixels 8' --variant 'rows=--tiles off' --variant '32 x 32=' --name ab_tiles
+
+Two builds of the same chapter, e.g. the code before a change (a worktree of the last commit,
+built in build-before) and after it: --variant-build gives a variant its own build folder.
+  /usr/bin/python3 bench/ab.py --chapter '06_*' --steps 1.0 --views 2 --threads 1 \\
+      --variant 'before=' --variant-build 'before=../before/build' --variant 'after=' --name ab_change
 """
 import argparse
 import json
@@ -36,6 +41,9 @@ def parse_args(argv):
     p.add_argument("--chapter", required=True, help="chapter folder glob, e.g. '06_*'")
     p.add_argument("--variant", action="append", default=[], metavar="'LABEL=OPTIONS'",
                    help="a label and the chapter options of one variant (repeat; the first is the baseline)")
+    p.add_argument("--variant-build", action="append", default=[], metavar="'LABEL=DIR'",
+                   help="run variant LABEL with the chapter built in DIR instead (another build of the code: before "
+                        "and after a change)")
     p.add_argument("--options", default="", help="options every variant gets (e.g. '--ray max')")
     p.add_argument("--build-dir", action="append", default=[], metavar="DIR",
                    help="where the chapter binaries are (default: build/release)")
@@ -62,6 +70,12 @@ def parse_args(argv):
         if not sep or not label.strip():
             p.error("--variant %r: write LABEL=OPTIONS (OPTIONS may be empty)" % spec)
         args.variants.append((label.strip(), shlex.split(options)))
+    args.variant_builds = {}
+    for spec in args.variant_build:
+        label, sep, folder = spec.partition("=")
+        if not sep or label.strip() not in [label for label, _ in args.variants] or not folder:
+            p.error("--variant-build %r: write LABEL=DIR, LABEL one of the --variant labels" % spec)
+        args.variant_builds[label.strip()] = folder
     compare_vtk.check_run_options(p, args)
     return args
 
@@ -79,6 +93,15 @@ def main(argv):
     program = compare_vtk.find_binary(args.build_dir, args.chapter)
     if not program:
         sys.exit("ab.py: no chapter %s under %s: build first (cmake --build ...)" % (args.chapter, " or ".join(args.build_dir)))
+    programs = {}   # per variant label: its binary
+    for label, _ in args.variants:
+        if label in args.variant_builds:
+            programs[label] = compare_vtk.find_binary([args.variant_builds[label]], args.chapter)
+            if not programs[label]:
+                sys.exit("ab.py: --variant-build %s: no chapter %s under %s: build it first"
+                         % (label, args.chapter, args.variant_builds[label]))
+        else:
+            programs[label] = program
     if not args.volume.startswith(("sphere:", "shepp-logan:", "box:")) and not os.path.exists(args.volume):
         sys.exit("ab.py: %s is missing: data/get_cranium.sh fetches the CT" % args.volume)
     os.makedirs(args.work, exist_ok=True)
@@ -95,7 +118,7 @@ def main(argv):
             for r in range(args.rounds):
                 for i, (label, options) in enumerate(args.variants):
                     out = os.path.join(args.work, "%s_v%d_s%g_%d.png" % (args.name, v, step, i))
-                    cmd = [program, "--volume", args.volume, "--width", str(args.width), "--height", str(args.height),
+                    cmd = [programs[label], "--volume", args.volume, "--width", str(args.width), "--height", str(args.height),
                            "--azimuth", repr(azimuth), "--elevation", repr(elevation), "--step", repr(step),
                            "--threads", str(args.threads), "--frames", str(args.frames), "--out", out] + common + options
                     print("ab.py: step %g view %d round %d/%d: %s" % (step, v, r + 1, args.rounds, label),
@@ -107,10 +130,12 @@ def main(argv):
                     images[label] = out
             base_label = args.variants[0][0]
             base_ms = statistics.median(times[base_label])
+            base_best = min(times[base_label])
             for label, _ in args.variants:
                 ms = statistics.median(times[label])
+                best = min(times[label])
                 rmse, _ = compare_vtk.rgb_error(images[base_label], images[label])
-                lines.append((step, v, azimuth, elevation, label, ms, ms / base_ms, rmse == 0.0))
+                lines.append((step, v, azimuth, elevation, label, ms, ms / base_ms, best, best / base_best, rmse == 0.0))
     # The table: one line per step, view and variant.
     labels = [label for label, _ in args.variants]
     md = ["# %s: %s" % (args.name, ", ".join(labels)), "",
@@ -119,18 +144,28 @@ def main(argv):
           "Load average (1, 5, 15 min) at the start %s." % machine["loadavg_start"],
           "Command: `%s`" % machine["command"], "",
           "Program `%s`, options for all: `%s`; %d interleaved rounds of %d frames, %d x %d, %d threads; "
-          "time = median of the per-round medians; ratio = variant / `%s` (lower is faster)."
+          "time = median of the per-round medians, best = the least of them; ratio = variant / `%s` (lower is "
+          "faster)."
           % (os.path.relpath(program, REPO), shlex.join(common), args.rounds, args.frames, args.width, args.height,
-             args.threads, labels[0]), "",
-          "| step mm | view | variant | median ms | ratio | same image |", "|---|---|---|---|---|---|"]
-    for step, v, azimuth, elevation, label, ms, ratio, same in lines:
-        md.append("| %g | %d (az %g, el %g) | %s | %.1f | %.3f | %s |" % (step, v, azimuth, elevation, label, ms, ratio,
-                                                                      "yes" if same else "NO"))
+             args.threads, labels[0]), ""]
+    for label in labels:
+        if label in args.variant_builds:
+            md += ["Variant `%s` runs `%s` (built %s)." % (label, os.path.relpath(programs[label], REPO),
+                                                          compare_vtk.built_time(programs[label])), ""]
+    md += [
+
+          "| step mm | view | variant | median ms | ratio | best ms | best ratio | same image |",
+          "|---|---|---|---|---|---|---|---|"]
+    for step, v, azimuth, elevation, label, ms, ratio, best, best_ratio, same in lines:
+        md.append("| %g | %d (az %g, el %g) | %s | %.1f | %.3f | %.1f | %.3f | %s |"
+                  % (step, v, azimuth, elevation, label, ms, ratio, best, best_ratio, "yes" if same else "NO"))
     for label in labels[1:]:
-        ratios = [ratio for _, _, _, _, lab, _, ratio, _ in lines if lab == label]
+        ratios = [line[6] for line in lines if line[4] == label]
+        best_ratios = [line[8] for line in lines if line[4] == label]
         md.append("")
-        md.append("`%s` / `%s`: median %.3f, range %.3f-%.3f over %d cases."
-                  % (label, labels[0], statistics.median(ratios), min(ratios), max(ratios), len(ratios)))
+        md.append("`%s` / `%s`: median %.3f, range %.3f-%.3f over %d cases; best %.3f-%.3f."
+                  % (label, labels[0], statistics.median(ratios), min(ratios), max(ratios), len(ratios),
+                     min(best_ratios), max(best_ratios)))
     text = "\n".join(md) + "\n"
     with open(os.path.join(args.results, args.name + ".md"), "w") as f:
         f.write(text)
@@ -138,7 +173,7 @@ def main(argv):
         for item in raw:
             f.write(json.dumps(item) + "\n")
     print(text)
-    return 0 if all(same for *_, same in lines) else 2
+    return 0 if all(line[-1] for line in lines) else 2
 
 
 if __name__ == "__main__":

@@ -34,13 +34,27 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/ab.py --chapter 06_* --volume shepp-logan:48
       --width 40 --height 32 --rounds 1 --frames 1 --variant "tiles 8=--tile-pixels 8" --variant "rows=--tiles off"
       --build-dir ${CMAKE_BINARY_DIR} --results ${bench_out}/results_ab --work ${bench_out}/work_ab)
-  set_tests_properties(bench.ab_smoke PROPERTIES PASS_REGULAR_EXPRESSION "\\| rows \\| [0-9.]+ \\| [0-9.]+ \\| yes \\|")
+  set_tests_properties(bench.ab_smoke PROPERTIES PASS_REGULAR_EXPRESSION "\\| rows \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| yes \\|")
   add_test(NAME bench.ab_reports_a_changed_image
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/ab.py --chapter 06_* --volume shepp-logan:48
       --width 40 --height 32 --rounds 1 --frames 1 --variant "plain=" --variant "coarse ert=--ert 0.5"
       --build-dir ${CMAKE_BINARY_DIR} --results ${bench_out}/results_ab2 --work ${bench_out}/work_ab2)
   set_tests_properties(bench.ab_reports_a_changed_image PROPERTIES
-    PASS_REGULAR_EXPRESSION "\\| coarse ert \\| [0-9.]+ \\| [0-9.]+ \\| NO \\|")
+    PASS_REGULAR_EXPRESSION "\\| coarse ert \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| NO \\|")
+  # Two builds side by side (--variant-build): here the same build twice, so the same image; a
+  # variant whose build folder holds no chapter is a one-line error, not a run of the other build.
+  add_test(NAME bench.ab_two_builds
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/ab.py --chapter 06_* --volume shepp-logan:48
+      --width 40 --height 32 --rounds 1 --frames 1 --variant "this=" --variant "again=" --variant-build "again=${CMAKE_BINARY_DIR}"
+      --build-dir ${CMAKE_BINARY_DIR} --results ${bench_out}/results_ab3 --work ${bench_out}/work_ab3)
+  set_tests_properties(bench.ab_two_builds PROPERTIES
+    PASS_REGULAR_EXPRESSION "Variant `again` runs .*\\| again \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| yes \\|")
+  add_test(NAME bench.ab_variant_build_missing
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/ab.py --chapter 06_* --volume shepp-logan:48
+      --rounds 1 --frames 1 --variant "this=" --variant "other=" --variant-build "other=${bench_out}/no_such_build"
+      --build-dir ${CMAKE_BINARY_DIR} --results ${bench_out}/results_ab4 --work ${bench_out}/work_ab4)
+  set_tests_properties(bench.ab_variant_build_missing PROPERTIES
+    PASS_REGULAR_EXPRESSION "--variant-build other: no chapter 06_\\* under .*no_such_build: build it first")
   # The model of VTK's display step that the accuracy table's like-for-like columns use
   # (docs/06): by hand, and against a picture VTK made (data/, see the script's header).
   add_test(NAME bench.vtk_display_model
@@ -52,6 +66,7 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(bench.vtk_raw_image_needs_peer PROPERTIES
     PASS_REGULAR_EXPRESSION "vtk_raw_image: give --peer PATH and --raw-out PATH")
   set_tests_properties(bench.smoke bench.smoke_missing_vtk_peer bench.smoke_extra_row bench.smoke_nothing_measured bench.ab_smoke
-    bench.ab_reports_a_changed_image bench.vtk_display_model bench.vtk_raw_image_needs_peer
+    bench.ab_reports_a_changed_image bench.ab_two_builds bench.ab_variant_build_missing bench.vtk_display_model
+    bench.vtk_raw_image_needs_peer
     PROPERTIES LABELS bench-smoke)
 endif()
