@@ -113,14 +113,26 @@ struct FourSamples {
         // [/quote:four_samples]
     }
 
-    // The table's entries for the four values, as TransferTable::lookup gives each (the same
-    // operations in the same order, each lane's in its own register).  Where a lane is not to be
-    // composited (its bit is 0, or its value is transparent) its entry is (0, 0, 0, 0), which
-    // compositing adds exactly: in_front + (1 - a) * 0 is in_front, bit for bit.
-    // [quote:four_lookups] the four lanes' table entries, side by side
-    void lookup(const TransferTable& table, const float values[4], unsigned may_show, glm::vec4 rgba[4]) const {
+    // Chapter 04's loop body for the four lanes, in order (the "Compositing four lanes" of docs/06).
+    // The lanes that chapter 04 would composite (bit set, value not transparent) are found from the
+    // bits at once; only those are looked up, as TransferTable::lookup looks up one value (the same
+    // operations in the same order), and composited under in_front, one after another.  The others
+    // would add (0, 0, 0, 0), which changes nothing, so they are left out without a branch of their
+    // own.  Stops after the lane that makes the ray opaque (returns false), or after the lane where
+    // `misses`, the run of samples in a row that cannot show, reaches walk_again; k moves past each
+    // lane taken, and `misses` and `read` (the samples read) follow from the bits of those lanes.
+    // [quote:four_lookups] the lanes that show: their table entries and the compositing, in order
+    bool composite(const TransferTable& table, const float values[4], unsigned may_show, float opaque_alpha,
+                   int walk_again, glm::vec4& in_front, int& k, int& misses, int& read) const {
+        unsigned taken = 0xfu;                  // the lanes taken: bit l for lane l
+        if (walk_again - misses < 4) {          // the run of misses may reach walk_again in these four
+            for (int lane = 0, run = misses; lane < 4; ++lane) {
+                run = (may_show >> lane) & 1u ? 0 : run + 1;
+                if (run >= walk_again) { taken = (2u << lane) - 1u; break; }   // up to this lane
+            }
+        }
         const __m128 value = _mm_loadu_ps(values);
-        const unsigned shows = may_show & unsigned(_mm_movemask_ps(_mm_cmpnlt_ps(value, _mm_set1_ps(table.invisible_below))));
+        const unsigned not_transparent = unsigned(_mm_movemask_ps(_mm_cmpnlt_ps(value, _mm_set1_ps(table.invisible_below))));
         // u = (value - lo) (N - 1) / (hi - lo), clamped to [0, N - 1]; entry i = int(u), i + 1 (or i at the end), weight u - i.
         const __m128 u = _mm_mul_ps(_mm_sub_ps(value, _mm_set1_ps(table.value_lo)), _mm_set1_ps(table.index_scale()));
         const __m128 clamped = _mm_max_ps(_mm_min_ps(u, _mm_set1_ps(table.last_index())), _mm_setzero_ps());
@@ -130,33 +142,31 @@ struct FourSamples {
         _mm_store_si128(reinterpret_cast<__m128i*>(lane_entry), entry);
         _mm_store_ps(lane_f, _mm_sub_ps(clamped, _mm_cvtepi32_ps(entry)));
         const int entries = int(table.rgba.size());
-        for (int lane = 0; lane < 4; ++lane) {
-            const int i = lane_entry[lane], j = i + 1 < entries ? i + 1 : i;
-            const __m128 e_i = _mm_loadu_ps(&table.rgba[std::size_t(i)].x), e_j = _mm_loadu_ps(&table.rgba[std::size_t(j)].x);
-            const __m128 lerped = _mm_add_ps(e_i, _mm_mul_ps(_mm_set1_ps(lane_f[lane]), _mm_sub_ps(e_j, e_i)));
-            const __m128 keep = _mm_castsi128_ps(_mm_set1_epi32(-int((shows >> lane) & 1u)));   // all ones, or zero
-            _mm_storeu_ps(&rgba[lane].x, _mm_and_ps(lerped, keep));
-        }
-    }
-
-    // Chapter 04's loop body for the four lanes, in order: each is composited under in_front with
-    // its entry from lookup() (zero where it is not to be), and counted as a miss where its cell
-    // cannot show, as one sample at a time does, without a branch per lane.  Stops after the lane
-    // that makes the ray opaque (returns false) or once `misses` reaches walk_again; k moves past
-    // each lane taken.
-    bool composite(const glm::vec4 rgba[4], unsigned may_show, float opaque_alpha, int walk_again,
-                   glm::vec4& in_front, int& k, int& misses, int& read) const {
         __m128 front = _mm_loadu_ps(&in_front.x);
         auto alpha = [](__m128 c) { return _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 3, 3)); };   // (a, a, a, a)
         bool opaque = false;
-        for (int lane = 0; lane < 4 && misses < walk_again; ++lane, ++k) {
-            const unsigned may = (may_show >> lane) & 1u;
-            misses = (misses + 1) & -int(may ^ 1u);   // 0 after a sample that may show (eq. 5)
-            read += int(may);
-            front = _mm_add_ps(front, _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(1.0f), alpha(front)), _mm_loadu_ps(&rgba[lane].x)));   // "under"
-            if (!(_mm_cvtss_f32(alpha(front)) < opaque_alpha)) { opaque = true; break; }   // early ray termination
+        // The lanes that show, lowest first: the lowest set bit of `shows` each time, then cleared.
+        for (unsigned shows = taken & may_show & not_transparent; shows != 0; shows &= shows - 1) {
+            const int lane = __builtin_ctz(shows);
+            const int i = lane_entry[lane], j = i + 1 < entries ? i + 1 : i;
+            const __m128 e_i = _mm_loadu_ps(&table.rgba[std::size_t(i)].x), e_j = _mm_loadu_ps(&table.rgba[std::size_t(j)].x);
+            const __m128 sample_rgba = _mm_add_ps(e_i, _mm_mul_ps(_mm_set1_ps(lane_f[lane]), _mm_sub_ps(e_j, e_i)));
+            front = _mm_add_ps(front, _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(1.0f), alpha(front)), sample_rgba));   // "under"
+            if (!(_mm_cvtss_f32(alpha(front)) < opaque_alpha)) {   // early ray termination: no lane after this one
+                opaque = true;
+                taken = (2u << lane) - 1u;
+                break;
+            }
         }
         _mm_storeu_ps(&in_front.x, front);
+        // The counts, as one sample at a time keeps them: every lane taken whose bit is set is read
+        // and ends a run of misses; the lanes taken after the last such one continue the run.
+        static constexpr int kBitsSet[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};   // of 4 bits (no popcnt in SSE2's x86-64)
+        const unsigned read_lanes = may_show & taken;
+        const int lanes = kBitsSet[taken];
+        read += kBitsSet[read_lanes];
+        misses = read_lanes == 0 ? misses + lanes : lanes - 1 - (31 - __builtin_clz(read_lanes));
+        k += lanes;
         return !opaque;
     }
     // [/quote:four_lookups]
@@ -165,7 +175,6 @@ struct FourSamples {
     FourSamples(const VoxelGrid<T>&, const VoxelRay&, glm::vec3) {}
     template <class MayShow>
     unsigned at(int, MayShow&&, int*, float*) const { return 0; }
-    void lookup(const TransferTable&, const float*, unsigned, glm::vec4*) const {}
-    bool composite(const glm::vec4*, unsigned, float, int, glm::vec4&, int&, int&, int&) const { return true; }
+    bool composite(const TransferTable&, const float*, unsigned, float, int, glm::vec4&, int&, int&, int&) const { return true; }
 #endif
 };

@@ -167,9 +167,7 @@ template <class Sample, class CellOf, class T>
                     misses += n, k += n;
                     continue;
                 }
-                glm::vec4 rgba[4];                    // zero where a lane is not composited
-                four.lookup(*context.table, values, may_show, rgba);
-                opaque = !four.composite(rgba, may_show, context.opaque_alpha, walk_again, in_front, k, misses, read);
+                opaque = !four.composite(*context.table, values, may_show, context.opaque_alpha, walk_again, in_front, k, misses, read);
             }
             if (opaque) break;
         }

@@ -210,9 +210,12 @@ TEST(Chapter06, SteppingFromTheBoundsNeverChangesThePixels) {
 // samples read are those of one at a time, on every scene and at two steps (on a processor without
 // SSE2 both are one at a time and the test passes trivially; chapter 06's --help says so).  It fails
 // if a lane's position differs by a rounding (k + 0.5001 instead of k + 1/2) or if the lanes' cells
-// are read in the wrong order (both tried).
+// are read in the wrong order (both tried), or if the lanes that show are composited highest first, or
+// if the lanes after the one that makes the ray opaque are still counted as read (both tried).  Without
+// ray bounds a ray walks again after kWalkAgain misses in a row, which may come inside a group of four.
 TEST(Chapter06, FourSamplesAtATimeNeverChangeThePixels) {
     expect_same_pixels_and_samples_either_way("--simd", "off", "on");
+    expect_same_pixels_and_samples_either_way("--simd", "off", "on", {"--ray-bounds", "off"});
 }
 
 // MIP with ray bounds goes sample by sample between them, testing each sample's voxel cell against
