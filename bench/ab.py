@@ -22,6 +22,7 @@ built in build-before) and after it: --variant-build gives a variant its own bui
       --variant 'before=' --variant-build 'before=../before/build' --variant 'after=' --name ab_change
 """
 import argparse
+import collections
 import json
 import os
 import shlex
@@ -33,6 +34,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import compare_vtk  # noqa: E402  (views, binaries, machine description, PNG reading)
 
 REPO = compare_vtk.REPO
+
+# One line of the table: a variant in one view at one step, against the baseline.
+Line = collections.namedtuple("Line", "step view azimuth elevation label ms ratio best best_ratio same")
 
 
 def parse_args(argv):
@@ -135,7 +139,7 @@ def main(argv):
                 ms = statistics.median(times[label])
                 best = min(times[label])
                 rmse, _ = compare_vtk.rgb_error(images[base_label], images[label])
-                lines.append((step, v, azimuth, elevation, label, ms, ms / base_ms, best, best / base_best, rmse == 0.0))
+                lines.append(Line(step, v, azimuth, elevation, label, ms, ms / base_ms, best, best / base_best, rmse == 0.0))
     # The table: one line per step, view and variant.
     labels = [label for label, _ in args.variants]
     md = ["# %s: %s" % (args.name, ", ".join(labels)), "",
@@ -152,16 +156,15 @@ def main(argv):
         if label in args.variant_builds:
             md += ["Variant `%s` runs `%s` (built %s)." % (label, os.path.relpath(programs[label], REPO),
                                                           compare_vtk.built_time(programs[label])), ""]
-    md += [
-
-          "| step mm | view | variant | median ms | ratio | best ms | best ratio | same image |",
-          "|---|---|---|---|---|---|---|---|"]
-    for step, v, azimuth, elevation, label, ms, ratio, best, best_ratio, same in lines:
+    md += ["| step mm | view | variant | median ms | ratio | best ms | best ratio | same image |",
+           "|---|---|---|---|---|---|---|---|"]
+    for line in lines:
         md.append("| %g | %d (az %g, el %g) | %s | %.1f | %.3f | %.1f | %.3f | %s |"
-                  % (step, v, azimuth, elevation, label, ms, ratio, best, best_ratio, "yes" if same else "NO"))
+                  % (line.step, line.view, line.azimuth, line.elevation, line.label, line.ms, line.ratio, line.best,
+                     line.best_ratio, "yes" if line.same else "NO"))
     for label in labels[1:]:
-        ratios = [line[6] for line in lines if line[4] == label]
-        best_ratios = [line[8] for line in lines if line[4] == label]
+        ratios = [line.ratio for line in lines if line.label == label]
+        best_ratios = [line.best_ratio for line in lines if line.label == label]
         md.append("")
         md.append("`%s` / `%s`: median %.3f, range %.3f-%.3f over %d cases; best %.3f-%.3f."
                   % (label, labels[0], statistics.median(ratios), min(ratios), max(ratios), len(ratios),
@@ -173,7 +176,7 @@ def main(argv):
         for item in raw:
             f.write(json.dumps(item) + "\n")
     print(text)
-    return 0 if all(line[-1] for line in lines) else 2
+    return 0 if all(line.same for line in lines) else 2
 
 
 if __name__ == "__main__":
