@@ -65,8 +65,20 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/vtk_raw_image.py --raw-out ${bench_out}/raw.png)
   set_tests_properties(bench.vtk_raw_image_needs_peer PROPERTIES
     PASS_REGULAR_EXPRESSION "vtk_raw_image: give --peer PATH and --raw-out PATH")
+  # bench/vtk_rounds.py: round by round from a committed run (its view 2 at 1 mm: the 0.42 of its
+  # .md, and 20 / 47 ms, its fastest rounds); a file that is not a compare_vtk.py .jsonl: one line.
+  add_test(NAME bench.vtk_rounds
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/vtk_rounds.py
+      ${CMAKE_SOURCE_DIR}/bench/results/vtk_compare_ch06_lanes_show_1mm_c.jsonl)
+  set_tests_properties(bench.vtk_rounds PROPERTIES PASS_REGULAR_EXPRESSION
+    "\\| ch06-composite \\| 1 \\| 2 \\| 21 24 22 21 20 21 23 \\| 50 75 49 50 50 55 47 \\| 0\\.42 \\| 0\\.43 \\|")
+  add_test(NAME bench.vtk_rounds_bad_file
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/vtk_rounds.py
+      ${CMAKE_SOURCE_DIR}/bench/results/vtk_compare_ch06_lanes_show_1mm_c.md)
+  set_tests_properties(bench.vtk_rounds_bad_file PROPERTIES PASS_REGULAR_EXPRESSION
+    "vtk_rounds: [^\n]*vtk_compare_ch06_lanes_show_1mm_c\\.md line 1: not a compare_vtk\\.py result line")
   set_tests_properties(bench.smoke bench.smoke_missing_vtk_peer bench.smoke_extra_row bench.smoke_nothing_measured bench.ab_smoke
     bench.ab_reports_a_changed_image bench.ab_two_builds bench.ab_variant_build_missing bench.vtk_display_model
-    bench.vtk_raw_image_needs_peer
+    bench.vtk_raw_image_needs_peer bench.vtk_rounds bench.vtk_rounds_bad_file
     PROPERTIES LABELS bench-smoke)
 endif()
