@@ -46,7 +46,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("jsonl", nargs="+", help="compare_vtk.py result files (RESULTS/NAME.jsonl)")
     args = p.parse_args()
-    worst = {}
+    ratios = {}   # (row, step) -> [(median ratio, fastest-rounds ratio) per case]
     for path in args.jsonl:
         date, cases = read_runs(path)
         print("%s (%s)" % (path, date))
@@ -62,12 +62,12 @@ def main():
             fastest_ratio = min(ours) / min(vtk)
             print("| %s | %g | %d | %s | %s | %.2f | %.2f |" % (row, step, view, " ".join("%.0f" % t for t in ours),
                                                              " ".join("%.0f" % t for t in vtk), median_ratio, fastest_ratio))
-            w = worst.setdefault((row, step), [0.0, 0.0, 0])
-            w[0], w[1], w[2] = max(w[0], median_ratio), max(w[1], fastest_ratio), w[2] + 1
+            ratios.setdefault((row, step), []).append((median_ratio, fastest_ratio))
         print()
     print("Over the %d file(s), the largest of each ratio:" % len(args.jsonl))
-    for (row, step), (median_ratio, fastest_ratio, n) in sorted(worst.items()):
-        print("  %s at %g mm (%d cases): medians %.2f, fastest rounds %.2f" % (row, step, n, median_ratio, fastest_ratio))
+    for (row, step), pairs in sorted(ratios.items()):
+        print("  %s at %g mm (%d cases): medians %.2f, fastest rounds %.2f"
+              % (row, step, len(pairs), max(m for m, _ in pairs), max(f for _, f in pairs)))
     return 0
 
 
