@@ -48,6 +48,19 @@ set(own_cases_04 nan_ert)
 set(own_cases_05 nan_ert nan_start_offset infinite_window)
 set(own_cases_06 nan_ert infinite_window)
 
+# Each chapter's other ray functions and options that change how a ray is cast, checked for
+# determinism too (NAME|OPTIONS; the default options are checked for every chapter).
+set(determinism_variants_02 "min|--ray min" "average|--ray average" "first_hit|--ray first-hit")
+set(determinism_variants_05 "max|--ray max" "shade|--shade" "preintegrate|--preintegrate")
+set(determinism_variants_06 "max|--ray max" "one_at_a_time|--simd off --tiles off --ray-bounds off")
+
+# What the ThreadSanitizer stage builds (the tsan preset, scripts/test_tsan.sh): every CPU
+# chapter, the image comparison, and a program with a data race on purpose (race_on_purpose.cpp).
+add_executable(race_on_purpose race_on_purpose.cpp)
+target_link_libraries(race_on_purpose PRIVATE common)
+add_custom_target(thread_checks DEPENDS images_identical race_on_purpose)
+vr_add_hardening_test(tsan.sees_a_race tsan_sees_a_race.sh ARGS $<TARGET_FILE:race_on_purpose> LABELS tsan)
+
 # ---- every CPU chapter that exists: determinism, and SIGINT during a long render -----------------
 # Chapters 01-06 run on the CPU; chapter NN's target is chNN_<folder name without NN_>.
 foreach(number 01 02 03 04 05 06)
@@ -65,6 +78,17 @@ foreach(number 01 02 03 04 05 06)
     ARGS $<TARGET_FILE:${chapter}> $<TARGET_FILE:images_identical> ${hardening_work}/determinism.${chapter}
          ${CRANIUM_PATH}
     LABELS determinism TIMEOUT 600)
+  foreach(variant IN LISTS determinism_variants_${number})
+    string(REPLACE "|" ";" variant "${variant}")
+    list(GET variant 0 variant_name)
+    list(GET variant 1 variant_options)
+    separate_arguments(variant_options UNIX_COMMAND "${variant_options}")
+    vr_add_hardening_test(determinism.${chapter}.${variant_name} determinism.sh
+      ARGS $<TARGET_FILE:${chapter}> $<TARGET_FILE:images_identical>
+           ${hardening_work}/determinism.${chapter}.${variant_name} ${CRANIUM_PATH} ${variant_options}
+      LABELS determinism TIMEOUT 600)
+  endforeach()
+  add_dependencies(thread_checks ${chapter})
   vr_add_hardening_test(output.sigint_render.${chapter} atomic_output.sh
     ARGS $<TARGET_FILE:${chapter}> ${hardening_work}/output.sigint_render.${chapter} sigint_render
     TIMEOUT 300)
