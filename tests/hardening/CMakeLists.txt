@@ -49,7 +49,8 @@ set(own_cases_05 nan_ert nan_start_offset infinite_window)
 set(own_cases_06 nan_ert infinite_window)
 
 # Each chapter's other ray functions and options that change how a ray is cast, checked for
-# determinism too (NAME|OPTIONS; the default options are checked for every chapter).
+# determinism too (NAME|OPTIONS, the test determinism.chNN.NAME), besides its default options
+# ("|", the test determinism.chNN), which every chapter has.
 set(determinism_variants_02 "min|--ray min" "average|--ray average" "first_hit|--ray first-hit")
 set(determinism_variants_05 "max|--ray max" "shade|--shade" "preintegrate|--preintegrate")
 set(determinism_variants_06 "max|--ray max" "one_at_a_time|--simd off --tiles off --ray-bounds off")
@@ -74,18 +75,19 @@ foreach(number 01 02 03 04 05 06)
   if(NOT TARGET ${chapter})
     continue()
   endif()
-  vr_add_hardening_test(determinism.${chapter} determinism.sh
-    ARGS $<TARGET_FILE:${chapter}> $<TARGET_FILE:images_identical> ${hardening_work}/determinism.${chapter}
-         ${CRANIUM_PATH}
-    LABELS determinism TIMEOUT 600)
-  foreach(variant IN LISTS determinism_variants_${number})
-    string(REPLACE "|" ";" variant "${variant}")
-    list(GET variant 0 variant_name)
-    list(GET variant 1 variant_options)
+  foreach(variant IN ITEMS "|" ${determinism_variants_${number}})
+    string(FIND "${variant}" "|" bar)
+    string(SUBSTRING "${variant}" 0 ${bar} variant_name)
+    math(EXPR after_bar "${bar} + 1")
+    string(SUBSTRING "${variant}" ${after_bar} -1 variant_options)
     separate_arguments(variant_options UNIX_COMMAND "${variant_options}")
-    vr_add_hardening_test(determinism.${chapter}.${variant_name} determinism.sh
-      ARGS $<TARGET_FILE:${chapter}> $<TARGET_FILE:images_identical>
-           ${hardening_work}/determinism.${chapter}.${variant_name} ${CRANIUM_PATH} ${variant_options}
+    set(name determinism.${chapter})
+    if(variant_name)
+      string(APPEND name .${variant_name})
+    endif()
+    vr_add_hardening_test(${name} determinism.sh
+      ARGS $<TARGET_FILE:${chapter}> $<TARGET_FILE:images_identical> ${hardening_work}/${name} ${CRANIUM_PATH}
+           ${variant_options}
       LABELS determinism TIMEOUT 600)
   endforeach()
   add_dependencies(thread_checks ${chapter})
