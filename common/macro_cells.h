@@ -1,5 +1,5 @@
-// Empty-space skipping with a grid of macro cells (docs/06_making_it_fast.md, "Skipping empty
-// space").
+// Empty-space skipping with a grid of macro cells (docs/06_making_it_fast.md, "Macro cells"
+// and "The walk").
 //
 // 1. The volume is cut into cells of B^3 voxels.  In voxel coordinates cell c spans [B c, B (c+1))
 //    on each axis.  Each cell stores the smallest and largest voxel value over voxels B c - 1 ...

@@ -1,4 +1,4 @@
-// Rows of the image in parallel on all cores (docs/02_sampling.md, "Using every core").
+// Rows of the image in parallel on all cores (docs/02_sampling.md, "Every core").
 // Each row is computed by exactly one thread from the same inputs, so the image is
 // bit-identical for any thread count; threads take the next free row from a shared counter,
 // which balances rows that cost more (through the volume) against rows that miss it.

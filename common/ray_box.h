@@ -1,4 +1,4 @@
-// The ray-box slab test (docs/01_rays_and_boxes.md, eq. 1-3).
+// The ray-box slab test (docs/01_rays_and_boxes.md, eq. 1-2).
 //
 // A ray r(t) = origin + t * direction meets the axis-aligned box [box_min, box_max] where it is
 // inside all three slabs  box_min[i] <= r_i(t) <= box_max[i].  Per axis the slab is entered and

@@ -31,7 +31,7 @@ struct ShadingSettings {
 };
 
 // Central differences of the reconstructed field at p (voxel coordinates), in value units per
-// mm (docs/05, eq. 3): g_i = (f(p + e_i) - f(p - e_i)) / (2 spacing_i), one-sided at the border.
+// mm (docs/05, eq. 2): g_i = (f(p + e_i) - f(p - e_i)) / (2 spacing_i), one-sided at the border.
 template <class T>
 inline glm::vec3 gradient_per_mm(const VoxelGrid<T>& grid, glm::vec3 p, Interpolation interpolation,
                                  glm::vec3 spacing_mm) {

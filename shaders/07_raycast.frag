@@ -97,9 +97,9 @@ float pixel_jitter(int x, int y, uint seed) {
 }
 // [/quote:gpu_jitter]
 
-// ---- chapter 05's shading (common/shading.h, docs/05, eq. 3-4) ------------------------------
+// ---- chapter 05's shading (common/shading.h, docs/05, eq. 2-4) ------------------------------
 // [quote:gpu_shading] central differences on the texture, gated Blinn-Phong with a headlight
-// gradient_per_mm: central differences one voxel apart, one-sided at the border (docs/05, eq. 3).
+// gradient_per_mm: central differences one voxel apart, one-sided at the border (docs/05, eq. 2).
 vec3 gradient_per_mm(vec3 p) {
     vec3 g = vec3(0.0);
     for (int axis = 0; axis < 3; ++axis) {

@@ -24,7 +24,7 @@ struct Settings {
 };
 
 // ---- the ray through the box ------------------------------------------------------------------
-// Which face the ray enters through: the axis whose slab it entered last (docs/01, eq. 3).
+// Which face the ray enters through: the face whose plane is nearest the entry point (docs/01, eq. 3).
 // Returns 0..5 for -x, +x, -y, +y, -z, +z, or 6 when the camera is inside the box.
 int entry_face(const Ray& ray, glm::vec3 box_min, glm::vec3 box_max, float t_near) {
     // [exercise:entry_face] the face whose plane is nearest the entry point

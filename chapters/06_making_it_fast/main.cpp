@@ -55,7 +55,7 @@ struct Settings {
     std::string after_hit = "samples";     // samples: after a ray's first hit, sample by sample (eq. 7) | cells
     std::string approach = "step";         // step: with ray bounds, sample by sample between them (eq. 7', 8') | walk
     std::string simd = "on";               // on: sample by sample, four at a time in SSE2 lanes | off: one at a time
-    int cell_voxels = 4;                   // macro cell side, voxels (docs/06, "Cell size")
+    int cell_voxels = 4;                   // macro cell side, voxels (docs/06, "What it saves, measured")
     std::string tiles = "on";              // on: threads take square tiles | off: rows, as chapter 04
     int tile_pixels = 32;                  // the tiles' side, pixels (docs/06, "Tiles")
     std::string window;                    // --ray max: "LO,HI" shown black and white; "" = auto

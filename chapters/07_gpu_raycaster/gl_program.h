@@ -1,4 +1,4 @@
-// Shader programs from the files under shaders/ (docs/07_gpu_raycaster.md, "Shaders are files").
+// Shader programs from the files under shaders/ (docs/07_gpu_raycaster.md, "The shaders are files").
 //
 // The directory is the absolute path CMake configures (VR_SHADER_DIR_DEFAULT), never the working
 // directory; the environment variable VR_SHADER_DIR overrides it (the tests use this to compile a

@@ -49,7 +49,7 @@ struct Settings {
     bool window = false;                   // open a GLFW window instead of rendering headless
     int window_frames = 0;                 // > 0: the window renders this many frames, saves, exits
     std::string jitter = "off";            // on: chapter 05's per-pixel sample offset (docs/05, eq. 1) | off
-    bool shade = false;                    // --shade: chapter 05's headlight Blinn-Phong (docs/05, eq. 3-4)
+    bool shade = false;                    // --shade: chapter 05's headlight Blinn-Phong (docs/05, eq. 2-4)
     bool preintegrate = false;             // --preintegrate: chapter 05's 2D table (docs/05, eq. 5-6)
     float gradient_floor = 1e-3f;          // no shading below this |gradient|: value range per voxel (chapter 05's)
 };
@@ -266,7 +266,7 @@ int main(int argc, char** argv) {
                    "auto: R8 / R16 (normalised) / R32F after the voxel type; r32f: always float")
         ->check(CLI::IsMember({"auto", "r32f"}))->capture_default_str();
     app.add_option("--skip", settings.skip,
-                   "empty-space skipping by chapter 06's macro cells of 8^3 voxels (only samples that "
+                   "empty-space skipping by chapter 06's macro cells of 4^3 voxels (only samples that "
                    "cannot change the pixel are left out: the image is the same)")
         ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
     app.add_flag("--window", settings.window,
