@@ -8,16 +8,14 @@ Top: median frame time (ms) of ours and of VTK for every measured row and step (
 benchmark's anterior view; --all-views for every view).
 Bottom: the ratio ours / VTK (lower is faster; green: meets its target, red: misses it), with
 each row's target as a black bar across it.
+Where several files measure the same row, step and view, the chart shows the latest run's (by
+the date each file records), so that bench/results/ with all its runs charts the current figures.
 """
 import argparse
 import glob
 import json
 import os
 import sys
-
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402  (after choosing the Agg backend)
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -28,6 +26,33 @@ def vtk_kind(summary):
         return summary["vtk_option"]
     mapper = summary.get("vtk_mapper") or ""
     return "gpu" if "GPU" in mapper else "cpu" if "FixedPoint" in mapper else "—"
+
+
+def latest_rows(runs, all_views=False):
+    """The rows to chart from several compare_vtk.py runs (each a list of its .jsonl records):
+    every measured summary of view 0 (or of every view), and where two runs measured the same row,
+    step and view, the one of the later run by its machine record's date ("YYYY-MM-DD HH:MM UTC",
+    which sorts as text; a later file wins a tie).  Returns (rows in chNN, step, view order, the
+    machine records of the runs that gave a row)."""
+    chosen = {}   # (row, step, view) -> (date, order, summary, machine)
+    for order, records in enumerate(runs):
+        machine = next((r for r in records if r.get("kind") == "machine"), {})
+        date = machine.get("date", "")
+        for r in records:
+            if r.get("kind") != "summary" or (r.get("ours_median_ms") is None and r.get("vtk_median_ms") is None):
+                continue
+            if not all_views and r.get("view") != 0:
+                continue
+            key = (r["row"], r["step_mm"], r["view"])
+            if key not in chosen or (date, order) >= chosen[key][:2]:
+                chosen[key] = (date, order, r, machine)
+    rows = sorted((c[2] for c in chosen.values()), key=lambda r: (r["row"], r["step_mm"], r["view"]))
+    machines, seen = [], set()
+    for date, order, r, machine in sorted(chosen.values(), key=lambda c: (c[0], c[1])):
+        if order not in seen:
+            seen.add(order)
+            machines.append(machine)
+    return rows, machines
 
 
 def main(argv):
@@ -41,24 +66,24 @@ def main(argv):
     args = p.parse_args(argv)
     if not args.jsonl:
         args.jsonl = sorted(glob.glob(os.path.join(REPO, "bench", "results", "vtk_compare*.jsonl")))
-    records = []
+    runs = []
     for path in args.jsonl:
         try:
-            records += [json.loads(line) for line in open(path) if line.strip()]
+            runs.append([json.loads(line) for line in open(path) if line.strip()])
         except (OSError, ValueError) as e:
             sys.exit("plot_vtk_compare: error: cannot read %s: %s" % (path, e))
-    if not records:
+    if not any(runs):
         sys.exit("plot_vtk_compare: error: no results (run bench/compare_vtk.py first)")
-    machines = [r for r in records if r.get("kind") == "machine"]
+    rows, machines = latest_rows(runs, args.all_views)
+    if not rows:
+        sys.exit("plot_vtk_compare: error: no measured row in %s" % ", ".join(args.jsonl))
     machine = machines[0] if machines else {}
     dates = sorted({m.get("date", "?") for m in machines})
     date = dates[0] if len(dates) <= 1 else "%s to %s" % (dates[0], dates[-1])
-    rows = [r for r in records if r.get("kind") == "summary"
-            and (r.get("ours_median_ms") is not None or r.get("vtk_median_ms") is not None)
-            and (args.all_views or r.get("view") == 0)]
-    if not rows:
-        sys.exit("plot_vtk_compare: error: no measured row in %s" % ", ".join(args.jsonl))
-    rows.sort(key=lambda r: (r["row"], r["step_mm"], r["view"]))   # chNN order, then the step
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # after choosing the Agg backend
 
     labels = ["%s\nvs VTK %s\n%.4g mm, view %d" % (r["row"], vtk_kind(r), r["step_mm"], r["view"])
               for r in rows]

@@ -60,6 +60,11 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME bench.vtk_display_model
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_vtk_display.py)
   set_tests_properties(bench.vtk_display_model PROPERTIES PASS_REGULAR_EXPRESSION "all checks passed")
+  # bench/plot_vtk_compare.py: one bar per row, step and view, from the latest of the runs given
+  # (it once drew every run's bar side by side).
+  add_test(NAME bench.plot_latest_run
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_latest.py)
+  set_tests_properties(bench.plot_latest_run PROPERTIES PASS_REGULAR_EXPRESSION "all checks passed")
   # bench/vtk_raw_image.py without the peer's path: a one-line error, not a trace.
   add_test(NAME bench.vtk_raw_image_needs_peer
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/vtk_raw_image.py --raw-out ${bench_out}/raw.png)
@@ -79,6 +84,6 @@ if(Python3_Interpreter_FOUND)
     "vtk_rounds: [^\n]*vtk_compare_ch06_lanes_show_1mm_c\\.md line 1: not a compare_vtk\\.py result line")
   set_tests_properties(bench.smoke bench.smoke_missing_vtk_peer bench.smoke_extra_row bench.smoke_nothing_measured bench.ab_smoke
     bench.ab_reports_a_changed_image bench.ab_two_builds bench.ab_variant_build_missing bench.vtk_display_model
-    bench.vtk_raw_image_needs_peer bench.vtk_rounds bench.vtk_rounds_bad_file
+    bench.vtk_raw_image_needs_peer bench.vtk_rounds bench.vtk_rounds_bad_file bench.plot_latest_run
     PROPERTIES LABELS bench-smoke)
 endif()
