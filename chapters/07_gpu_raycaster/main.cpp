@@ -266,7 +266,7 @@ int main(int argc, char** argv) {
                    "auto: R8 / R16 (normalised) / R32F after the voxel type; r32f: always float")
         ->check(CLI::IsMember({"auto", "r32f"}))->capture_default_str();
     app.add_option("--skip", settings.skip,
-                   "empty-space skipping by chapter 06's macro cells of 4^3 voxels (only samples that "
+                   "empty-space skipping by chapter 06's macro cells, 8^3 voxels here (only samples that "
                    "cannot change the pixel are left out: the image is the same)")
         ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
     app.add_flag("--window", settings.window,

@@ -107,7 +107,7 @@ VolumeTexture upload_volume_texture(const Volume& original, TextureFormat format
             break;
         }
     }
-    out.cells = MacroCells(volume);   // per cell the value range, for empty-space skipping
+    out.cells = MacroCells(volume, kCellVoxels);   // per cell the value range, for empty-space skipping
 
     out.format_name = internal_format == GL_R8 ? "GL_R8" : internal_format == GL_R16 ? "GL_R16" : "GL_R32F";
 

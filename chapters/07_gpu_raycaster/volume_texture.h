@@ -30,7 +30,7 @@ enum class TextureFormat {
 struct VolumeTexture {
     GLuint texture = 0;
     glm::ivec3 dims{0};           // texels along x, y, z (the volume's voxels unless downsampled)
-    MacroCells cells;             // per 4^3-voxel cell its value range (common/macro_cells.h)
+    MacroCells cells;             // per cell of kCellVoxels^3 voxels its value range (common/macro_cells.h)
     glm::dvec3 spacing_mm{1.0};   // distance between texel centres, mm
     const char* format_name = ""; // "GL_R16", ...
     float value_scale = 1.0f;     // value = texture value * value_scale + value_offset
@@ -43,6 +43,11 @@ int max_3d_texture_size();
 // The volume resampled (trilinearly, common/sampler.h) to at most `max_side` voxels an axis,
 // halving the intervals of each axis that is too long until it fits; same box, float voxels.
 Volume downsample_to_fit(const Volume& volume, int max_side);
+
+// The side of the shader's macro cells, voxels: chapter 06's cells, but twice as wide as its 4.  On
+// llvmpipe each cell the walk visits costs more than on a CPU, and 8 was faster than 4 and than 16
+// over the benchmark's views and steps (docs/07, "Skipping empty space").
+constexpr int kCellVoxels = 8;
 
 // Uploads the volume (downsampled first if it is over the limit, with a message on stdout).
 VolumeTexture upload_volume_texture(const Volume& volume, TextureFormat format);
