@@ -3,20 +3,8 @@
 (latest_rows): given several compare_vtk.py runs that measured the same case, the chart once
 showed each of them side by side.  Checked on small runs made here, without matplotlib (the
 chart's drawing is not imported by latest_rows)."""
-import os
-import sys
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "..", "bench"))
-import plot_vtk_compare  # noqa: E402
-
-failures = []
-
-
-def check(condition, what):
-    print(("ok   " if condition else "FAIL ") + what)
-    if not condition:
-        failures.append(what)
+from checklist import check, finish
+import plot_vtk_compare  # noqa: E402  (bench/, put on the path by checklist)
 
 
 def run(date, *summaries):
@@ -47,5 +35,4 @@ check([(r["view"], r["ratio"]) for r in rows if r["row"] == "ch06-composite"] ==
 rows, machines = plot_vtk_compare.latest_rows([newer])
 check(len(rows) == 1 and len(machines) == 1, "one run: its own rows")
 
-print("all checks passed" if not failures else "%d check(s) failed" % len(failures))
-sys.exit(1 if failures else 0)
+finish("test_plot_latest")

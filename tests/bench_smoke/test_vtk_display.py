@@ -14,19 +14,9 @@ vtk_display_raw.png is VTK's ray-cast image before its display step (75 x 60 tex
 import json
 import math
 import os
-import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "..", "bench"))
-import compare_vtk  # noqa: E402
-
-failures = []
-
-
-def check(condition, what):
-    print(("ok   " if condition else "FAIL ") + what)
-    if not condition:
-        failures.append(what)
+from checklist import HERE, check, finish
+import compare_vtk  # noqa: E402  (bench/, put on the path by checklist)
 
 
 def rows_of(path):
@@ -116,6 +106,4 @@ if compare_vtk.numpy is not None:
 else:
     print("note: numpy is not installed here: its path is not compared")
 
-if failures:
-    sys.exit("test_vtk_display: %d check(s) failed" % len(failures))
-print("test_vtk_display: all checks passed")
+finish("test_vtk_display")
