@@ -34,9 +34,11 @@ def latest_rows(runs, all_views=False):
     step and view, the one of the later run by its machine record's date ("YYYY-MM-DD HH:MM UTC",
     which sorts as text; a later file wins a tie).  Returns (rows in chNN, step, view order, the
     machine records of the runs that gave a row)."""
-    chosen = {}   # (row, step, view) -> (date, order, summary, machine)
+    chosen = {}   # (row, step, view) -> (date, order, summary)
+    machine_of = []
     for order, records in enumerate(runs):
         machine = next((r for r in records if r.get("kind") == "machine"), {})
+        machine_of.append(machine)
         date = machine.get("date", "")
         for r in records:
             if r.get("kind") != "summary" or (r.get("ours_median_ms") is None and r.get("vtk_median_ms") is None):
@@ -45,14 +47,9 @@ def latest_rows(runs, all_views=False):
                 continue
             key = (r["row"], r["step_mm"], r["view"])
             if key not in chosen or (date, order) >= chosen[key][:2]:
-                chosen[key] = (date, order, r, machine)
+                chosen[key] = (date, order, r)
     rows = sorted((c[2] for c in chosen.values()), key=lambda r: (r["row"], r["step_mm"], r["view"]))
-    machines, seen = [], set()
-    for date, order, r, machine in sorted(chosen.values(), key=lambda c: (c[0], c[1])):
-        if order not in seen:
-            seen.add(order)
-            machines.append(machine)
-    return rows, machines
+    return rows, [machine_of[order] for order in sorted({c[1] for c in chosen.values()})]
 
 
 def main(argv):

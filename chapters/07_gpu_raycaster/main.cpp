@@ -266,8 +266,8 @@ int main(int argc, char** argv) {
                    "auto: R8 / R16 (normalised) / R32F after the voxel type; r32f: always float")
         ->check(CLI::IsMember({"auto", "r32f"}))->capture_default_str();
     app.add_option("--skip", settings.skip,
-                   "empty-space skipping by chapter 06's macro cells, 8^3 voxels here (only samples that "
-                   "cannot change the pixel are left out: the image is the same)")
+                   "empty-space skipping by chapter 06's macro cells, " + std::to_string(kCellVoxels) +
+                       "^3 voxels here (only samples that cannot change the pixel are left out: the image is the same)")
         ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
     app.add_flag("--window", settings.window,
                  "open a window (drag: orbit, wheel: zoom, M/C: MIP/composite, +/-: step, T: transfer "
