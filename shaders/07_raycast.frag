@@ -15,6 +15,8 @@
 uniform sampler3D volume_texture;    // texel values; value = texel * value_scale + value_offset
 uniform sampler1D transfer_texture;  // TransferTable::rgba: premultiplied (alpha_s c, alpha_s) per step
 uniform sampler3D cell_texture;      // per macro cell: visible 1 / 0 (composite), largest value (MIP)
+uniform bool use_ray_bounds;         // walk only between the pixel's ray bounds (--ray-bounds on)
+uniform sampler2D ray_bounds_texture; // per pixel (-t_first, t_last), mm from the eye (07_ray_bounds.frag)
 uniform ivec3 dims;                  // voxels along x, y, z
 uniform vec3 texel_size;             // 1 / dims: one texel in texture coordinates
 uniform vec3 spacing_mm;             // between voxel centres, mm
@@ -239,6 +241,25 @@ void main() {
     float steps_per_mm = 1.0 / step_mm;
     int samples = 0;
     int k = 0;                                        // the next full step to take (or skip)
+    int k_stop = full_steps;                          // the walk ends before step k_stop
+
+    // ---- ray bounds: where this ray can meet a cell it samples (docs/07, "Where each ray starts
+    // and stops"; docs/06, eq. 6).  Samples outside [t_first, t_last] lie in skipped cells: start
+    // at the last sample before t_first and stop after the first one past t_last, and the walk
+    // starts half a step before sample k, clear of rounding.  No cell at all: no full step.
+    if (use_ray_bounds) {
+        vec2 bounds = texelFetch(ray_bounds_texture, ivec2(gl_FragCoord.xy), 0).rg;
+        float walk_begin = -bounds.x - t_near;        // t_first and t_last as t from the entry
+        float walk_end = bounds.y - t_near;
+        k = int(clamp(floor(walk_begin * steps_per_mm - offset), 0.0, float(full_steps)));
+        k_stop = int(clamp(floor(walk_end * steps_per_mm - offset) + 2.0, float(k), float(full_steps)));
+        if (k > 0) {
+            vec3 walk_voxel = entry_voxel + (float(k) + offset - 0.5) * step_voxel;
+            cell = clamp(ivec3(floor(walk_voxel / cell_voxels)), ivec3(0), cell_dims - 1);
+            next_faces = (vec3(cell) + vec3(greaterThan(direction_voxel, vec3(0.0)))) * cell_voxels;
+            t_next = (next_faces - entry_voxel) * inv_direction_voxel;
+        }
+    }
 
 #ifdef RAY_MAX
     // ---- maximum intensity projection (chapter 02, --ray max) --------------------------------
@@ -246,7 +267,7 @@ void main() {
     // pixel: skip it (docs/06, eq. 2).  Once the maximum reaches the window's white, stop.
     float max_texel = -3.0e38;                                     // largest texel value so far
     float max_value = -3.0e38;                                     // the same in the volume's units
-    while (k < full_steps) {
+    while (k < k_stop) {
         float t_exit = min(min(t_next.x, t_next.y), t_next.z);    // where the ray leaves this cell
         int k_end = int(clamp(ceil(t_exit * steps_per_mm - offset), float(k), float(full_steps)));
         if (texelFetch(cell_texture, cell, 0).r > max(max_value, window_lo)) {   // else: skip it
@@ -304,7 +325,7 @@ void main() {
     // A cell where the table is zero for every value it holds adds exactly nothing: skip it
     // (docs/06, eq. 1).
     bool terminated = false;
-    while (k < full_steps && !terminated) {
+    while (k < k_stop && !terminated) {
         float t_exit = min(min(t_next.x, t_next.y), t_next.z);    // where the ray leaves this cell
         int k_end = int(clamp(ceil(t_exit * steps_per_mm - offset), float(k), float(full_steps)));
         if (texelFetch(cell_texture, cell, 0).r != 0.0) {          // else: invisible, skip it

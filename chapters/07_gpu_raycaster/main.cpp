@@ -6,7 +6,9 @@
 // transfer function from a 1D texture built from the same TransferTable as the CPU chapters.
 // Headless by default (OSMesa, Mesa's llvmpipe); --window opens an interactive GLFW window.
 // Chapter 05's three fixes are options here too, in GLSL with the same math (docs/07, "Chapter 05's
-// options on the GPU"): --jitter on, --shade, --preintegrate.
+// options on the GPU"): --jitter on, --shade, --preintegrate.  Chapter 06's ray bounds are drawn
+// the GPU's way, as the surface of the cells to sample (ray_bounds_pass.h; docs/07, "Where each ray
+// starts and stops").
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -29,6 +31,7 @@
 #include "image.h"
 #include "parallel_rows.h"
 #include "preintegration.h"
+#include "ray_bounds_pass.h"
 #include "render_target.h"
 #include "shading.h"
 #include "transfer_function.h"
@@ -46,6 +49,7 @@ struct Settings {
     std::string grey;                      // "LO,HI": MIP grey window, data units; "" = chapter 02's rule
     std::string texture_format = "auto";   // auto: R8 / R16 / R32F by voxel type | r32f
     std::string skip = "on";               // empty-space skipping by macro cells: on | off (same image)
+    std::string ray_bounds = "on";         // on: walk each ray only between its ray bounds (same image)
     bool window = false;                   // open a GLFW window instead of rendering headless
     int window_frames = 0;                 // > 0: the window renders this many frames, saves, exits
     std::string jitter = "off";            // on: chapter 05's per-pixel sample offset (docs/05, eq. 1) | off
@@ -69,6 +73,9 @@ struct Scene {
     GLuint composite_cells = 0;    // macro-cell textures for skipping (volume_texture.h)
     GLuint mip_cells = 0;
     bool skip = true;              // false: the cell textures never skip
+    SurfaceMesh composite_surface;    // the surface of the sampled cells, drawn for the ray bounds
+    SurfaceMesh mip_surface;
+    bool preintegrate = false;     // --preintegrate: that loop walks no cells, so takes no bounds
     GreyWindow grey{0.0f, 1.0f};   // MIP only
     float step_mm = 1.0f;          // the full ray step, mm
     float ert_epsilon = 0.0f;      // early ray termination threshold
@@ -76,6 +83,22 @@ struct Scene {
     PreIntegrationTable preintegrated;     // --preintegrate: per (front, back) value pair, for step_mm
     GLuint preintegration_texture = 0;     // the same as an N x N 2D texture
 };
+
+// The cells a ray may sample, whose surface the ray bounds draw (ray_bounds_pass.h): for
+// composite the visible ones (`table`), for MIP (`table` null) those brighter than the window's
+// black, as the shader's two skip tests decide.
+std::vector<std::uint8_t> sampled_cells(const VolumeTexture& volume, const TransferTable* table, float window_lo) {
+    const MacroCells& cells = volume.cells;
+    if (table) return visible_cells(cells, *table);
+    std::vector<std::uint8_t> sampled(cells.count());
+    for (std::size_t c = 0; c < cells.count(); ++c) sampled[c] = rounded_up(cells.value_max[c]) > window_lo;
+    return sampled;
+}
+
+// Their surface, for the ray bounds to draw.
+void upload_surface(const VolumeTexture& volume, const std::vector<std::uint8_t>& sampled, SurfaceMesh& mesh) {
+    upload_surface_mesh(surface_faces(volume.cells, sampled), volume.cells, volume.dims, mesh);
+}
 
 // The table of chapter 04: over the volume's value range, opacity corrected for the step.
 TransferTable make_table(const TransferFunction& tf, const Volume& volume, float step_mm) {
@@ -145,11 +168,18 @@ void set_uniforms(GLuint program, const Scene& scene, const Camera& camera) {
                 float(preintegrated.entries - 1) / (preintegrated.value_hi - preintegrated.value_lo));
 }
 
-// One frame: every pixel of `target` runs the fragment shader once.
-void draw(GLuint program, bool mip, const Scene& scene, const Camera& camera, const RenderTarget& target) {
+// One frame: the ray bounds first (when `bounds` is given and they hold for this camera), then
+// every pixel of `target` runs the fragment shader once.
+void draw(GLuint program, bool mip, const Scene& scene, const Camera& camera, const RenderTarget& target,
+          RayBoundsPass* bounds) {
+    const float margin_voxels = ray_bounds_margin_voxels(camera, scene.volume);
+    const bool use_ray_bounds = bounds && (mip || !scene.preintegrate) && ray_bounds_apply(camera, scene.volume, margin_voxels);
+    if (use_ray_bounds) bounds->draw(mip ? scene.mip_surface : scene.composite_surface, scene.volume, camera, margin_voxels);
     target.bind();
     glUseProgram(program);
     set_uniforms(program, scene, camera);
+    glUniform1i(glGetUniformLocation(program, "use_ray_bounds"), use_ray_bounds);
+    glUniform1i(glGetUniformLocation(program, "ray_bounds_texture"), 4);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_3D, scene.volume.texture);
     glActiveTexture(GL_TEXTURE1);
@@ -158,6 +188,8 @@ void draw(GLuint program, bool mip, const Scene& scene, const Camera& camera, co
     glBindTexture(GL_TEXTURE_3D, mip ? scene.mip_cells : scene.composite_cells);
     glActiveTexture(GL_TEXTURE3);
     glBindTexture(GL_TEXTURE_2D, scene.preintegration_texture);
+    glActiveTexture(GL_TEXTURE4);
+    glBindTexture(GL_TEXTURE_2D, use_ray_bounds ? bounds->texture() : 0);
     glDrawArrays(GL_TRIANGLES, 0, 3);   // the full-screen triangle (shaders/07_raycast.vert)
 }
 
@@ -176,7 +208,7 @@ GLuint load_raycaster(const std::string& ray, const Settings& settings) {
 // Drag: orbit; wheel: zoom; M / C: MIP / composite; + / -: step x 1.25 / / 1.25; T: next transfer
 // function; S: screenshot to --out; Escape: quit.  --window-frames N: N frames, a screenshot, exit.
 int run_window(AppWindow& window, Settings& settings, Scene& scene, const Volume& volume,
-               const std::vector<std::string>& tf_names) {
+               const std::vector<std::string>& tf_names, RayBoundsPass* bounds) {
     CommonOptions& view = settings.common;
     const GLuint programs[2] = {load_raycaster("composite", settings), load_raycaster("max", settings)};
     bool mip = settings.ray == "max";
@@ -212,6 +244,7 @@ int run_window(AppWindow& window, Settings& settings, Scene& scene, const Volume
             scene.table = make_table(tf, volume, scene.step_mm);
             upload_transfer_texture(scene.table, scene.transfer_texture);
             upload_cell_texture(scene.volume, &scene.table, scene.skip, scene.composite_cells);
+            if (bounds) upload_surface(scene.volume, sampled_cells(scene.volume, &scene.table, 0.0f), scene.composite_surface);
             if (settings.preintegrate) {
                 scene.preintegrated = make_preintegrated(tf, volume, scene.step_mm);
                 upload_preintegration_texture(scene.preintegrated, scene.preintegration_texture);
@@ -220,10 +253,11 @@ int run_window(AppWindow& window, Settings& settings, Scene& scene, const Volume
         window.framebuffer_size(width, height);
         if (width < 1 || height < 1) continue;   // minimised
         target.resize(width, height);
+        if (bounds) bounds->resize(width, height);
         const Camera camera = orbit_camera(volume.bounds_min_mm(), volume.bounds_max_mm(), view.azimuth_deg,
                                            view.elevation_deg, view.fov_deg, width, height, view.distance_scale);
         const auto t0 = std::chrono::steady_clock::now();
-        draw(programs[mip ? 1 : 0], mip, scene, camera, target);
+        draw(programs[mip ? 1 : 0], mip, scene, camera, target, bounds);
         glFinish();
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         check_gl("drawing a frame");
@@ -268,6 +302,10 @@ int main(int argc, char** argv) {
     app.add_option("--skip", settings.skip,
                    "empty-space skipping by chapter 06's macro cells, " + std::to_string(kCellVoxels) +
                        "^3 voxels here (only samples that cannot change the pixel are left out: the image is the same)")
+        ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
+    app.add_option("--ray-bounds", settings.ray_bounds,
+                   "on: first draw the boxes of the cells to sample, so each ray walks only between the first and "
+                   "the last it meets (chapter 06's ray bounds; with --skip on, and not with --preintegrate: the same image)")
         ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
     app.add_flag("--window", settings.window,
                  "open a window (drag: orbit, wheel: zoom, M/C: MIP/composite, +/-: step, T: transfer "
@@ -323,12 +361,21 @@ int main(int argc, char** argv) {
         scene.composite_cells = upload_cell_texture(scene.volume, &scene.table, scene.skip);
         scene.mip_cells = upload_cell_texture(scene.volume, nullptr, scene.skip);
         if (settings.preintegrate) scene.preintegration_texture = upload_preintegration_texture(scene.preintegrated);
+        scene.preintegrate = settings.preintegrate;
+
+        // ---- the ray bounds: the surface of each ray function's sampled cells -----------------------
+        std::unique_ptr<RayBoundsPass> bounds;
+        if (settings.ray_bounds == "on" && scene.skip) {
+            bounds = std::make_unique<RayBoundsPass>(common.width, common.height);
+            upload_surface(scene.volume, sampled_cells(scene.volume, &scene.table, 0.0f), scene.composite_surface);
+            upload_surface(scene.volume, sampled_cells(scene.volume, nullptr, scene.grey.lo), scene.mip_surface);
+        }
 
         if (window) {
             std::vector<std::string> tf_names = {settings.tf};
             for (const auto& name : transfer_function_preset_names())
                 if (name != settings.tf) tf_names.push_back(name);
-            return run_window(*window, settings, scene, volume, tf_names);
+            return run_window(*window, settings, scene, volume, tf_names, bounds.get());
         }
 
         // ---- headless: draw into a float framebuffer, read it back -----------------------------
@@ -338,7 +385,7 @@ int main(int argc, char** argv) {
                                            common.distance_scale);
         RenderTarget target(common.width, common.height);
         auto render = [&] {
-            draw(program, settings.ray == "max", scene, camera, target);
+            draw(program, settings.ray == "max", scene, camera, target, bounds.get());
             glFinish();   // the frame is done when the pipeline is, not when the call returns
         };
         const auto t0 = std::chrono::steady_clock::now();
@@ -360,15 +407,16 @@ int main(int argc, char** argv) {
                                              {"interp", json_string(settings.interpolation)},
                                              {"texture", json_string(scene.volume.format_name)},
                                              {"jitter", json_string(settings.jitter)},
+                                             {"ray_bounds", json_string(bounds ? "on" : "off")},
                                              {"shade", settings.shade ? "true" : "false"},
                                              {"preintegrate", settings.preintegrate ? "true" : "false"},
                                              {"gl_renderer", json_string(renderer)}})
                                     .c_str());
         } else {
-            std::printf("ch07: %s as %s, %d x %d rays, step %.4g mm, --ray %s --jitter %s%s%s: %llu samples, "
-                        "%.1f ms -> %s\n",
+            std::printf("ch07: %s as %s, %d x %d rays, step %.4g mm, --ray %s --jitter %s --ray-bounds %s%s%s: "
+                        "%llu samples, %.1f ms -> %s\n",
                         volume.name.c_str(), scene.volume.format_name, common.width, common.height,
-                        double(scene.step_mm), settings.ray.c_str(), settings.jitter.c_str(),
+                        double(scene.step_mm), settings.ray.c_str(), settings.jitter.c_str(), bounds ? "on" : "off",
                         settings.shade ? " --shade" : "", settings.preintegrate ? " --preintegrate" : "",
                         (unsigned long long)samples, ms, common.out.c_str());
         }

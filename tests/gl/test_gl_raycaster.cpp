@@ -56,6 +56,27 @@ struct Scratch {
     ~Scratch() { std::error_code error; std::filesystem::remove_all(path, error); }
 };
 
+// A copy of every file of shaders/ in `dir`, for VR_SHADER_DIR; then `edit_shader` replaces the
+// first `from` in one of them by `to` (false if `from` is not there).
+void copy_shaders(const std::filesystem::path& dir) {
+    std::filesystem::create_directories(dir);
+    for (const auto& file : std::filesystem::directory_iterator(VR_SHADER_SOURCE_DIR))
+        std::filesystem::copy_file(file.path(), dir / file.path().filename());
+}
+
+bool edit_shader(const std::filesystem::path& file, const std::string& from, const std::string& to) {
+    std::string text;
+    {
+        std::ifstream in(file);
+        text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    const std::size_t at = text.find(from);
+    if (at == std::string::npos) return false;
+    text.replace(at, from.size(), to);
+    std::ofstream(file) << text;
+    return true;
+}
+
 std::vector<std::string> operator+(std::vector<std::string> a, const std::vector<std::string>& b) {
     a.insert(a.end(), b.begin(), b.end());
     return a;
@@ -507,14 +528,8 @@ TEST_F(Ch07, MipMatchesChapter02OnAnOddSizedVolume) {
 TEST_F(Ch07, NaiveTexelCentresFailTheBound) {
     const Scratch scratch(test_output_path("naive_shaders"));
     const std::filesystem::path dir = scratch.path;
-    std::filesystem::create_directories(dir);
-    std::filesystem::copy_file(std::filesystem::path(VR_SHADER_SOURCE_DIR) / "07_raycast.vert", dir / "07_raycast.vert");
-    std::ifstream in(std::filesystem::path(VR_SHADER_SOURCE_DIR) / "07_raycast.frag");
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const std::string centred = "(p_voxel + 0.5) * texel_size";
-    ASSERT_NE(text.find(centred), std::string::npos);
-    text.replace(text.find(centred), centred.size(), "p_voxel * texel_size");
-    std::ofstream(dir / "07_raycast.frag") << text;
+    copy_shaders(dir);
+    ASSERT_TRUE(edit_shader(dir / "07_raycast.frag", "(p_voxel + 0.5) * texel_size", "p_voxel * texel_size"));
     const Scene scene = untuned(phantom("naive", "shepp-logan:64", "composite"));
     setenv("VR_SHADER_DIR", dir.c_str(), 1);
     Image gpu, cpu;
@@ -547,13 +562,8 @@ TEST_F(Ch07, AllThreeMatchChapter05OnTheCtFromInside) { check_scene(preintegrate
 Check check_with_shader_edit(const Scene& scene, const std::string& from, const std::string& to) {
     const Scratch scratch(test_output_path("edited_shaders_" + scene.name));
     const std::filesystem::path dir = scratch.path;
-    std::filesystem::create_directories(dir);
-    std::filesystem::copy_file(std::filesystem::path(VR_SHADER_SOURCE_DIR) / "07_raycast.vert", dir / "07_raycast.vert");
-    std::ifstream in(std::filesystem::path(VR_SHADER_SOURCE_DIR) / "07_raycast.frag");
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    EXPECT_NE(text.find(from), std::string::npos) << from;
-    if (text.find(from) != std::string::npos) text.replace(text.find(from), from.size(), to);
-    std::ofstream(dir / "07_raycast.frag") << text;
+    copy_shaders(dir);
+    EXPECT_TRUE(edit_shader(dir / "07_raycast.frag", from, to)) << from;
     setenv("VR_SHADER_DIR", dir.c_str(), 1);
     Image gpu, cpu;
     render_both(scene, gpu, cpu);
@@ -707,6 +717,53 @@ TEST_F(Ch07, SkippingEmptySpaceChangesNothing) {
     }
 }
 
+// ---- ray bounds leave the image as it was ----------------------------------------------------------
+// The walk runs only between the nearest and the farthest face of the sampled cells' surface on
+// each ray (docs/07, "Where each ray starts and stops"): every sample left out lies in a cell the
+// walk would skip, at unchanged positions, so the image is the same to the bit.  Views: untuned,
+// from above (rays along the cells' faces), close (cells behind the eye), far off
+// (a pixel wider than a voxel: a wider margin) at a coarse step, and with jitter; from inside the
+// volume the bounds are off (the CPU-against-GPU tests above look from inside).
+TEST_F(Ch07, RayBoundsChangeNothing) {
+    const std::vector<std::vector<std::string>> views = {
+        {"--azimuth", "37", "--elevation", "-23"}, {"--azimuth", "90", "--elevation", "89"},
+        {"--azimuth", "200", "--elevation", "30", "--distance", "0.45"},
+        {"--azimuth", "123", "--elevation", "11", "--step", "2.3", "--distance", "2"},
+        {"--azimuth", "37", "--elevation", "-23", "--jitter", "on"}};
+    for (const std::string ray : {"composite", "max"})
+        for (std::size_t v = 0; v < views.size(); ++v) {
+            const std::vector<std::string> args =
+                std::vector<std::string>{"--volume", kCranium, "--ray", ray, "--width", "160", "--height", "120"} + views[v];
+            const std::string name = "bounds_" + ray + "_" + std::to_string(v);
+            const Image on = render_exr(kCh07, args, name + "_on");
+            const Image off = render_exr(kCh07, args + std::vector<std::string>{"--ray-bounds", "off"}, name + "_off");
+            EXPECT_EQ(difference(on, off).max_abs, 0.0) << ray << ", view " << v;
+            EXPECT_GT(lit_fraction(on), 0.02) << ray << ", view " << v;   // not an empty picture
+        }
+}
+
+// The same check fails for bounds that are too tight: the surface drawn a voxel inside the
+// sampled cells instead of a margin outside them.
+TEST_F(Ch07, RayBoundsTooTightChangeThePicture) {
+    const Scratch scratch(test_output_path("tight_bounds_shaders"));
+    copy_shaders(scratch.path);
+    ASSERT_TRUE(edit_shader(std::filesystem::path(scratch.path) / "07_ray_bounds.vert", "corner_voxel + margin_voxels * outward",
+                            "corner_voxel - 1.0 * outward"));
+    for (const std::string ray : {"composite", "max"}) {
+        const std::vector<std::string> args = {"--volume", kCranium, "--ray", ray, "--width", "160", "--height", "120",
+                                               "--azimuth", "37", "--elevation", "-23"};
+        const Image off = render_exr(kCh07, args + std::vector<std::string>{"--ray-bounds", "off"}, "tight_off_" + ray);
+        setenv("VR_SHADER_DIR", scratch.path.c_str(), 1);
+        const Image tight = render_exr(kCh07, args, "tight_on_" + ray);
+        unsetenv("VR_SHADER_DIR");
+        std::size_t changed = 0;
+        for (std::size_t n = 0; n < off.rgba.size(); ++n) changed += off.rgba[n] != tight.rgba[n];
+        std::printf("bounds a voxel too tight (%s): %.2f%% of the pixels change\n", ray.c_str(),
+                    100.0 * double(changed) / double(off.rgba.size()));
+        EXPECT_GT(double(changed), 0.01 * double(off.rgba.size())) << ray;
+    }
+}
+
 // ---- the size limit ----------------------------------------------------------------------------------
 // Over GL_MAX_3D_TEXTURE_SIZE (here lowered to 17 through VR_MAX_3D_TEXTURE_SIZE) the volume is
 // downsampled with a message, never a GL error and a black image: sphere:33 becomes sphere:17.
@@ -744,9 +801,7 @@ TEST_F(Ch07, AVolumeOverTheDriversLimitRendersWithAMessage) {
 TEST_F(Ch07, AShaderSyntaxErrorNamesTheFileAndLine) {
     const Scratch scratch(test_output_path("broken_shaders"));
     const std::filesystem::path dir = scratch.path;
-    std::filesystem::create_directories(dir);
-    for (const char* name : {"07_raycast.vert", "07_raycast.frag"})
-        std::filesystem::copy_file(std::filesystem::path(VR_SHADER_SOURCE_DIR) / name, dir / name);
+    copy_shaders(dir);
     std::vector<std::string> lines;
     {
         std::ifstream in(dir / "07_raycast.frag");
@@ -790,7 +845,7 @@ TEST_F(Ch07, BadOptionsAreOneLineErrors) {
     const std::string image = test_output_path("bad.png");
     const std::vector<std::vector<std::string>> cases = {
         {"--grey", "2000,0"}, {"--grey", "0,inf"}, {"--azimuth", "nan"}, {"--step", "1e-9"}, {"--window-frames", "3"}, {"--tf", "/no/such.tf"}, {"--volume", "/no/such.nrrd"},
-        {"--ray", "sum"}, {"--window", "--frames", "3"}, {"--jitter", "maybe"}};
+        {"--ray", "sum"}, {"--window", "--frames", "3"}, {"--jitter", "maybe"}, {"--ray-bounds", "maybe"}};
     for (const auto& bad : cases) {
         const ProgramResult result = run_program(kCh07, std::vector<std::string>{"--volume", "sphere:16", "--out", image} + bad);
         EXPECT_NE(result.exit_code, 0) << bad[0];

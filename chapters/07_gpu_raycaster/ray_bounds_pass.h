@@ -1,0 +1,68 @@
+// Chapter 06's ray bounds drawn the GPU's way (docs/07_gpu_raycaster.md, "Where each ray starts
+// and stops"; docs/06, eq. 6).
+//
+// Where a ray first meets a cell the walk may sample, it crosses the surface of the region those
+// cells make up: a face between such a cell and one that is skipped (or the outside); and where
+// it last leaves one, the same.  So before the raycaster runs, that surface is drawn, a quad per
+// face, into a GL_RG32F texture the size of the image, blended with GL_MAX: per pixel it then
+// holds (-t_first, t_last), the nearest and the farthest crossing on the pixel's ray, mm from the
+// eye, or (-3e38, -3e38) where the ray meets none.  The raycaster walks its cells only between
+// the two (07_raycast.frag); every sample it leaves out lies in a cell it would have skipped, so
+// the image stays the same.
+//  * Each face is pushed out by margin_voxels and widened by as much on each side, so the quads
+//    close around the region widened by margin_voxels (at an edge, the two faces' quads meet).
+//    A sample the walk takes lies that deep inside: its pixel's centre is covered however the
+//    rasteriser rounds, and its t lies between the bounds with that much to spare.
+//  * With the eye inside the volume (or near enough that the widened region may hold it) the
+//    argument fails: ray_bounds_apply says so, and the raycaster walks the whole ray.
+// Chapter 06 draws the same bounds on the CPU from its border cells' rectangles (common/ray_bounds.h).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "camera.h"
+#include "gl_context.h"
+#include "macro_cells.h"
+#include "volume_texture.h"
+
+// The surface of the sampled cells (`sampled` per cell, as the shader's skip tests decide): per
+// face the cell (x, y, z) and which face: 2 axis on the cell's near side, 2 axis + 1 on its far side.
+std::vector<glm::ivec4> surface_faces(const MacroCells& cells, const std::vector<std::uint8_t>& sampled);
+
+// The faces as triangles for 07_ray_bounds.vert: four corners a face (its position in voxels,
+// the last cells cut at the volume's box, and the way the margin moves it) and six indices.
+struct SurfaceMesh {
+    GLuint vertex_buffer = 0, index_buffer = 0;   // created when 0
+    GLsizei index_count = 0;
+};
+void upload_surface_mesh(const std::vector<glm::ivec4>& faces, const MacroCells& cells, glm::ivec3 dims,
+                         SurfaceMesh& mesh);
+
+// How far each face is pushed out, voxels: a quarter of a voxel, or a tenth of a pixel at the
+// volume's far side where that is more (a rasteriser rounds vertices to 1/256 pixel or finer).
+float ray_bounds_margin_voxels(const Camera& camera, const VolumeTexture& volume);
+
+// Whether the bounds hold for this camera: false with the eye within two margins of the volume.
+bool ray_bounds_apply(const Camera& camera, const VolumeTexture& volume, float margin_voxels);
+
+class RayBoundsPass {
+public:
+    RayBoundsPass(int width, int height);   // loads shaders/07_ray_bounds.{vert,frag}
+    ~RayBoundsPass();
+    RayBoundsPass(const RayBoundsPass&) = delete;
+    RayBoundsPass& operator=(const RayBoundsPass&) = delete;
+
+    void resize(int width, int height);
+    // Draws `surface` for `camera`; leaves the default framebuffer bound and blending off.
+    void draw(const SurfaceMesh& surface, const VolumeTexture& volume, const Camera& camera, float margin_voxels);
+    GLuint texture() const { return texture_; }   // per pixel (-t_first, t_last), mm
+
+private:
+    void create();
+    void destroy();
+    int width_ = 0, height_ = 0;
+    GLuint program_ = 0, vertex_array_ = 0, framebuffer_ = 0, texture_ = 0;
+};
