@@ -42,7 +42,7 @@ void upload_surface_mesh(const std::vector<glm::ivec4>& faces, const MacroCells&
                          SurfaceMesh& mesh);
 
 // How far each face is pushed out, voxels: a quarter of a voxel, or a tenth of a pixel at the
-// volume's far side where that is more (a rasteriser rounds vertices to 1/256 pixel or finer).
+// volume's far side where that is more (OpenGL's rasterisers round to 1/16 pixel or finer).
 float ray_bounds_margin_voxels(const Camera& camera, const VolumeTexture& volume);
 
 // Whether the bounds hold for this camera: false with the eye within two margins of the volume.
