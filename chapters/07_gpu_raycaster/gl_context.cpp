@@ -65,6 +65,15 @@ void check_gl(const char* step) {
     throw GlError(std::string(step) + ": " + gl_error_name(error));
 }
 
+void check_framebuffer_complete(const std::string& what, int width, int height) {
+    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status == GL_FRAMEBUFFER_COMPLETE) return;
+    char code[16];
+    std::snprintf(code, sizeof code, "0x%04x", status);
+    throw GlError("the framebuffer (" + what + ", " + std::to_string(width) + " x " + std::to_string(height) +
+                  ") is incomplete: status " + code);
+}
+
 std::string check_renderer(const std::string& prefix, bool print) {
     const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));

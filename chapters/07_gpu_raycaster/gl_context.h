@@ -39,3 +39,7 @@ std::string check_renderer(const std::string& prefix, bool print);
 
 // glGetError after a setup step: throws GlError naming the step and the error.
 void check_gl(const char* step);
+
+// After attaching a framebuffer's buffers (it bound as GL_FRAMEBUFFER): throws GlError
+// "the framebuffer (WHAT, W x H) is incomplete: status 0x...." unless it is complete.
+void check_framebuffer_complete(const std::string& what, int width, int height);

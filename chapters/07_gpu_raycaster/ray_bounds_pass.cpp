@@ -101,15 +101,9 @@ void RayBoundsPass::create() {
     glGenFramebuffers(1, &framebuffer_);
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, 0);
-    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
     check_gl("creating the ray-bounds framebuffer");
-    if (status != GL_FRAMEBUFFER_COMPLETE) {
-        char code[16];
-        std::snprintf(code, sizeof code, "0x%04x", status);
-        throw GlError(std::string("the ray-bounds framebuffer (RG32F, ") + std::to_string(width_) + " x " +
-                      std::to_string(height_) + ") is incomplete: status " + code);
-    }
+    check_framebuffer_complete("the ray bounds, RG32F", width_, height_);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
 void RayBoundsPass::destroy() {

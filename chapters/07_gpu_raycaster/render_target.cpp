@@ -22,13 +22,7 @@ void RenderTarget::create() {
     const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
     glDrawBuffers(2, buffers);
     check_gl("creating the framebuffer");
-    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-    if (status != GL_FRAMEBUFFER_COMPLETE) {
-        char code[16];
-        std::snprintf(code, sizeof code, "0x%04x", status);
-        throw GlError(std::string("the framebuffer (RGBA32F + R32F, ") + std::to_string(width_) + " x " +
-                      std::to_string(height_) + ") is incomplete: status " + code);
-    }
+    check_framebuffer_complete("RGBA32F + R32F", width_, height_);
 }
 
 void RenderTarget::destroy() {
