@@ -101,6 +101,14 @@ inline std::vector<std::uint8_t> visible_cells(const MacroCells& cells, const Tr
 // can round a few ulps past their largest corner (16 ulps of margin).
 inline float rounded_up(float v) { return v + std::fabs(v) * 1e-6f + 1e-30f; }
 
+// For MIP, the cells that can rise above the grey window's black `window_lo` (docs/06, eq. 2):
+// only those can be sampled.
+inline std::vector<std::uint8_t> brighter_cells(const MacroCells& cells, float window_lo) {
+    std::vector<std::uint8_t> brighter(cells.count());
+    for (std::size_t c = 0; c < cells.count(); ++c) brighter[c] = rounded_up(cells.value_max[c]) > window_lo;
+    return brighter;
+}
+
 // floor(x) clamped to [0, hi], without a call to floor (SSE2 has no rounding instruction): for
 // 0 < x < hi, int() truncation is floor(); x <= 0 (and NaN) gives 0, x >= hi gives hi.
 inline int floor_clamped(float x, int hi) { return x >= float(hi) ? hi : (x > 0.0f ? int(x) : 0); }

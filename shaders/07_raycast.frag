@@ -253,7 +253,7 @@ void main() {
         float walk_end = bounds.y - t_near;
         k = int(clamp(floor(walk_begin * steps_per_mm - offset), 0.0, float(full_steps)));
         k_stop = int(clamp(floor(walk_end * steps_per_mm - offset) + 2.0, float(k), float(full_steps)));
-        if (k > 0) {
+        if (k > 0 && k < k_stop) {
             vec3 walk_voxel = entry_voxel + (float(k) + offset - 0.5) * step_voxel;
             cell = clamp(ivec3(floor(walk_voxel / cell_voxels)), ivec3(0), cell_dims - 1);
             next_faces = (vec3(cell) + vec3(greaterThan(direction_voxel, vec3(0.0)))) * cell_voxels;

@@ -348,9 +348,7 @@ int main(int argc, char** argv) {
         const MacroCells cells(volume, settings.cell_voxels);
         const std::vector<std::uint8_t> visible = visible_cells(cells, table);
         const GreyWindow window = resolve_grey_window(settings.window, volume);
-        std::vector<std::uint8_t> sampled = visible;
-        if (mip)
-            for (std::size_t c = 0; c < cells.count(); ++c) sampled[c] = rounded_up(cells.value_max[c]) > window.lo;
+        const std::vector<std::uint8_t> sampled = mip ? brighter_cells(cells, window.lo) : visible;
         const std::vector<std::uint8_t> distance = empty_distance(cells, sampled);
         // Inside the cells that are sampled, chapter 04's per-sample test of the voxel cell, as
         // one bit per cell for this table (common/cell_max.h; docs/06, eq. 5).

@@ -84,18 +84,9 @@ struct Scene {
     GLuint preintegration_texture = 0;     // the same as an N x N 2D texture
 };
 
-// The cells a ray may sample, whose surface the ray bounds draw (ray_bounds_pass.h): for
-// composite the visible ones (`table`), for MIP (`table` null) those brighter than the window's
-// black, as the shader's two skip tests decide.
-std::vector<std::uint8_t> sampled_cells(const VolumeTexture& volume, const TransferTable* table, float window_lo) {
-    const MacroCells& cells = volume.cells;
-    if (table) return visible_cells(cells, *table);
-    std::vector<std::uint8_t> sampled(cells.count());
-    for (std::size_t c = 0; c < cells.count(); ++c) sampled[c] = rounded_up(cells.value_max[c]) > window_lo;
-    return sampled;
-}
-
-// Their surface, for the ray bounds to draw.
+// The surface of the cells a ray may sample, for the ray bounds to draw (ray_bounds_pass.h): for
+// composite the visible cells, for MIP those brighter than the window's black, as the shader's
+// two skip tests decide (docs/06, eq. 1-2).
 void upload_surface(const VolumeTexture& volume, const std::vector<std::uint8_t>& sampled, SurfaceMesh& mesh) {
     upload_surface_mesh(surface_faces(volume.cells, sampled), volume.cells, volume.dims, mesh);
 }
@@ -168,12 +159,19 @@ void set_uniforms(GLuint program, const Scene& scene, const Camera& camera) {
                 float(preintegrated.entries - 1) / (preintegrated.value_hi - preintegrated.value_lo));
 }
 
-// One frame: the ray bounds first (when `bounds` is given and they hold for this camera), then
-// every pixel of `target` runs the fragment shader once.
+// Whether a frame takes the ray bounds: --ray-bounds on (`bounds` given), a loop that walks
+// cells (not composite --preintegrate), and a camera the bounds hold for (ray_bounds_apply).
+bool takes_ray_bounds(const RayBoundsPass* bounds, bool mip, const Scene& scene, const Camera& camera) {
+    return bounds && (mip || !scene.preintegrate) &&
+           ray_bounds_apply(camera, scene.volume, ray_bounds_margin_voxels(camera, scene.volume));
+}
+
+// One frame: the ray bounds first (when the frame takes them), then every pixel of `target` runs
+// the fragment shader once.
 void draw(GLuint program, bool mip, const Scene& scene, const Camera& camera, const RenderTarget& target,
           RayBoundsPass* bounds) {
     const float margin_voxels = ray_bounds_margin_voxels(camera, scene.volume);
-    const bool use_ray_bounds = bounds && (mip || !scene.preintegrate) && ray_bounds_apply(camera, scene.volume, margin_voxels);
+    const bool use_ray_bounds = takes_ray_bounds(bounds, mip, scene, camera);
     if (use_ray_bounds) bounds->draw(mip ? scene.mip_surface : scene.composite_surface, scene.volume, camera, margin_voxels);
     target.bind();
     glUseProgram(program);
@@ -244,7 +242,7 @@ int run_window(AppWindow& window, Settings& settings, Scene& scene, const Volume
             scene.table = make_table(tf, volume, scene.step_mm);
             upload_transfer_texture(scene.table, scene.transfer_texture);
             upload_cell_texture(scene.volume, &scene.table, scene.skip, scene.composite_cells);
-            if (bounds) upload_surface(scene.volume, sampled_cells(scene.volume, &scene.table, 0.0f), scene.composite_surface);
+            if (bounds) upload_surface(scene.volume, visible_cells(scene.volume.cells, scene.table), scene.composite_surface);
             if (settings.preintegrate) {
                 scene.preintegrated = make_preintegrated(tf, volume, scene.step_mm);
                 upload_preintegration_texture(scene.preintegrated, scene.preintegration_texture);
@@ -304,8 +302,9 @@ int main(int argc, char** argv) {
                        "^3 voxels here (only samples that cannot change the pixel are left out: the image is the same)")
         ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
     app.add_option("--ray-bounds", settings.ray_bounds,
-                   "on: first draw the boxes of the cells to sample, so each ray walks only between the first and "
-                   "the last it meets (chapter 06's ray bounds; with --skip on, and not with --preintegrate: the same image)")
+                   "on: first draw the surface of the cells to sample, so that each ray walks only between where it "
+                   "first and last meets one (chapter 06's ray bounds; the same image). Needs --skip on; composite "
+                   "--preintegrate walks no cells and takes none, nor does a camera inside the volume")
         ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
     app.add_flag("--window", settings.window,
                  "open a window (drag: orbit, wheel: zoom, M/C: MIP/composite, +/-: step, T: transfer "
@@ -364,11 +363,13 @@ int main(int argc, char** argv) {
         scene.preintegrate = settings.preintegrate;
 
         // ---- the ray bounds: the surface of each ray function's sampled cells -----------------------
+        // (Headless, only the one ray function's; the window can switch between the two.)
+        const bool mip = settings.ray == "max";
         std::unique_ptr<RayBoundsPass> bounds;
-        if (settings.ray_bounds == "on" && scene.skip) {
+        if (settings.ray_bounds == "on" && scene.skip && (window || mip || !settings.preintegrate)) {
             bounds = std::make_unique<RayBoundsPass>(common.width, common.height);
-            upload_surface(scene.volume, sampled_cells(scene.volume, &scene.table, 0.0f), scene.composite_surface);
-            upload_surface(scene.volume, sampled_cells(scene.volume, nullptr, scene.grey.lo), scene.mip_surface);
+            if (window || !mip) upload_surface(scene.volume, visible_cells(scene.volume.cells, scene.table), scene.composite_surface);
+            if (window || mip) upload_surface(scene.volume, brighter_cells(scene.volume.cells, scene.grey.lo), scene.mip_surface);
         }
 
         if (window) {
@@ -385,7 +386,7 @@ int main(int argc, char** argv) {
                                            common.distance_scale);
         RenderTarget target(common.width, common.height);
         auto render = [&] {
-            draw(program, settings.ray == "max", scene, camera, target, bounds.get());
+            draw(program, mip, scene, camera, target, bounds.get());
             glFinish();   // the frame is done when the pipeline is, not when the call returns
         };
         const auto t0 = std::chrono::steady_clock::now();
@@ -394,6 +395,7 @@ int main(int argc, char** argv) {
         else render();
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         check_gl("drawing");
+        const char* ray_bounds = takes_ray_bounds(bounds.get(), mip, scene, camera) ? "on" : "off";   // as drawn
         const Image image = target.read_image();
         const std::uint64_t samples = target.read_sample_count();
 
@@ -407,7 +409,7 @@ int main(int argc, char** argv) {
                                              {"interp", json_string(settings.interpolation)},
                                              {"texture", json_string(scene.volume.format_name)},
                                              {"jitter", json_string(settings.jitter)},
-                                             {"ray_bounds", json_string(bounds ? "on" : "off")},
+                                             {"ray_bounds", json_string(ray_bounds)},
                                              {"shade", settings.shade ? "true" : "false"},
                                              {"preintegrate", settings.preintegrate ? "true" : "false"},
                                              {"gl_renderer", json_string(renderer)}})
@@ -416,7 +418,7 @@ int main(int argc, char** argv) {
             std::printf("ch07: %s as %s, %d x %d rays, step %.4g mm, --ray %s --jitter %s --ray-bounds %s%s%s: "
                         "%llu samples, %.1f ms -> %s\n",
                         volume.name.c_str(), scene.volume.format_name, common.width, common.height,
-                        double(scene.step_mm), settings.ray.c_str(), settings.jitter.c_str(), bounds ? "on" : "off",
+                        double(scene.step_mm), settings.ray.c_str(), settings.jitter.c_str(), ray_bounds,
                         settings.shade ? " --shade" : "", settings.preintegrate ? " --preintegrate" : "",
                         (unsigned long long)samples, ms, common.out.c_str());
         }

@@ -1,8 +1,6 @@
 #include "ray_bounds_pass.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <string>
 
 #include "gl_program.h"
 

@@ -10,9 +10,12 @@
 // the two (07_raycast.frag); every sample it leaves out lies in a cell it would have skipped, so
 // the image stays the same.
 //  * Each face is pushed out by margin_voxels and widened by as much on each side, so the quads
-//    close around the region widened by margin_voxels (at an edge, the two faces' quads meet).
-//    A sample the walk takes lies that deep inside: its pixel's centre is covered however the
-//    rasteriser rounds, and its t lies between the bounds with that much to spare.
+//    close around the region widened by margin_voxels: at an outer edge two faces' quads share
+//    it, at an inner one they cross, and two neighbouring faces in one plane overlap by twice the
+//    margin.  A sample the walk takes lies that deep inside, so its t lies between the bounds with
+//    that much to spare, and its pixel's centre is covered though the rasteriser rounds the
+//    corners (to 1/16 pixel or finer) - all but in principle where two faces in one plane, seen
+//    within about a degree of edge-on, overlap on the screen by less than that rounding.
 //  * With the eye inside the volume (or near enough that the widened region may hold it) the
 //    argument fails: ray_bounds_apply says so, and the raycaster walks the whole ray.
 // Chapter 06 draws the same bounds on the CPU from its border cells' rectangles (common/ray_bounds.h).

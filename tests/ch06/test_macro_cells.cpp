@@ -344,7 +344,7 @@ TEST(MacroCells, MipCellLevelsNeverHideASampleAboveTheMaximum) {
                 const int q = levels.level(cell);
                 const float bound = largest[std::size_t(cell)] + slack;
                 ASSERT_GE(levels.upper(q), bound) << "cell " << cell;
-                if (q > 0) ASSERT_LT(levels.upper(q - 1), bound) << "cell " << cell << ": not the smallest level";
+                if (q > 0) { ASSERT_LT(levels.upper(q - 1), bound) << "cell " << cell << ": not the smallest level"; }
                 black += q == 0, above_white += q == 255;
             }
     EXPECT_GT(black, 0);
@@ -354,7 +354,7 @@ TEST(MacroCells, MipCellLevelsNeverHideASampleAboveTheMaximum) {
         const float m = lo + u(rng) * (hi - lo);
         const int q = levels.below(m);
         ASSERT_LE(levels.upper(q), m) << m;
-        if (q < 254) ASSERT_GT(levels.upper(q + 1), m) << m << ": not the largest level";
+        if (q < 254) { ASSERT_GT(levels.upper(q + 1), m) << m << ": not the largest level"; }
     }
     for (int n = 0; n < 20000; ++n) {
         const glm::vec3 p(u(rng) * float(v.dims.x - 1), u(rng) * float(v.dims.y - 1), u(rng) * float(v.dims.z - 1));

@@ -720,26 +720,48 @@ TEST_F(Ch07, SkippingEmptySpaceChangesNothing) {
 // ---- ray bounds leave the image as it was ----------------------------------------------------------
 // The walk runs only between the nearest and the farthest face of the sampled cells' surface on
 // each ray (docs/07, "Where each ray starts and stops"): every sample left out lies in a cell the
-// walk would skip, at unchanged positions, so the image is the same to the bit.  Views: untuned,
-// from above (rays along the cells' faces), close (cells behind the eye), far off
-// (a pixel wider than a voxel: a wider margin) at a coarse step, and with jitter; from inside the
-// volume the bounds are off (the CPU-against-GPU tests above look from inside).
+// walk would skip, at unchanged positions, so the image is the same to the bit.  Views of the CT:
+// untuned; from above (rays along the cells' faces); far off at a coarse step (a pixel wider than
+// a voxel: a wider margin); with jitter.  ramp:64, where nearly every cell is sampled, close and
+// from above: the eye 122 mm from the centre of the 200 mm cube, 106 mm above it and so outside,
+// but the cube's two upper corners on its side reach 137 mm along the eye's direction, behind the
+// eye's plane: faces cross that plane and are clipped.  Two
+// phantoms, shaded and nearest.  The line printed must say the bounds were taken; from inside the
+// volume they are off (the CPU-against-GPU tests above look from inside).
 TEST_F(Ch07, RayBoundsChangeNothing) {
-    const std::vector<std::vector<std::string>> views = {
-        {"--azimuth", "37", "--elevation", "-23"}, {"--azimuth", "90", "--elevation", "89"},
-        {"--azimuth", "200", "--elevation", "30", "--distance", "0.45"},
-        {"--azimuth", "123", "--elevation", "11", "--step", "2.3", "--distance", "2"},
-        {"--azimuth", "37", "--elevation", "-23", "--jitter", "on"}};
+    const std::vector<std::string> ct_view = {"--volume", kCranium, "--width", "160", "--height", "120"};
+    const std::vector<std::vector<std::string>> cases = {
+        ct_view + std::vector<std::string>{"--azimuth", "37", "--elevation", "-23"},
+        ct_view + std::vector<std::string>{"--azimuth", "90", "--elevation", "89"},
+        {"--volume", "ramp:64", "--width", "160", "--height", "120", "--azimuth", "0", "--elevation", "60", "--fov", "90",
+         "--distance", "0.5"},
+        ct_view + std::vector<std::string>{"--azimuth", "123", "--elevation", "11", "--step", "2.3", "--distance", "2"},
+        ct_view + std::vector<std::string>{"--azimuth", "37", "--elevation", "-23", "--jitter", "on"},
+        {"--volume", "shepp-logan:64", "--width", "96", "--height", "96", "--azimuth", "25", "--elevation", "15", "--shade"},
+        {"--volume", "aniso-sphere:33", "--width", "96", "--height", "80", "--azimuth", "-70", "--elevation", "40",
+         "--interp", "nearest"}};
     for (const std::string ray : {"composite", "max"})
-        for (std::size_t v = 0; v < views.size(); ++v) {
-            const std::vector<std::string> args =
-                std::vector<std::string>{"--volume", kCranium, "--ray", ray, "--width", "160", "--height", "120"} + views[v];
+        for (std::size_t v = 0; v < cases.size(); ++v) {
+            const std::vector<std::string> args = cases[v] + std::vector<std::string>{"--ray", ray};
             const std::string name = "bounds_" + ray + "_" + std::to_string(v);
-            const Image on = render_exr(kCh07, args, name + "_on");
+            std::string output;
+            const Image on = render_exr(kCh07, args, name + "_on", &output);
+            EXPECT_NE(output.find("--ray-bounds on"), std::string::npos) << ray << ", case " << v << ": " << output;
             const Image off = render_exr(kCh07, args + std::vector<std::string>{"--ray-bounds", "off"}, name + "_off");
-            EXPECT_EQ(difference(on, off).max_abs, 0.0) << ray << ", view " << v;
-            EXPECT_GT(lit_fraction(on), 0.02) << ray << ", view " << v;   // not an empty picture
+            EXPECT_EQ(difference(on, off).max_abs, 0.0) << ray << ", case " << v;
+            EXPECT_GT(lit_fraction(on), 0.02) << ray << ", case " << v;   // not an empty picture
         }
+}
+
+// A camera inside the volume, and composite --preintegrate, take no bounds, and say so.
+TEST_F(Ch07, RayBoundsAreOffWhereTheyDoNotHold) {
+    for (const std::vector<std::string>& extra : {std::vector<std::string>{"--distance", "0.1", "--fov", "90"},
+                                                  std::vector<std::string>{"--preintegrate"}}) {
+        std::string output;
+        render_exr(kCh07, std::vector<std::string>{"--volume", "box:24", "--width", "32", "--height", "32"} + extra,
+                   "bounds_off_" + extra[0].substr(2), &output);
+        EXPECT_NE(output.find("--ray-bounds off"), std::string::npos) << extra[0] << ": " << output;
+    }
 }
 
 // The same check fails for bounds that are too tight: the surface drawn a voxel inside the

@@ -22,6 +22,7 @@
 #include "gl_context.h"
 #include "gl_program.h"
 #include "phantoms.h"
+#include "ray_bounds_pass.h"
 #include "render_target.h"
 #include "sampler.h"
 #include "transfer_function.h"
@@ -315,6 +316,64 @@ TEST_F(GlTest, ShaderErrorNamesFileAndLine) {
         FAIL() << "the broken shader compiled";
     } catch (const GlError& e) {
         EXPECT_NE(std::string(e.what()).find("broken.frag:4:"), std::string::npos) << e.what();
+    }
+}
+
+// ---- the surface the ray bounds draw (ray_bounds_pass.h) -------------------------------------------
+// surface_faces lists each face between a sampled cell and one that is not, or the outside, once:
+// checked on small grids by hand and on a random one against another count, per sampled cell
+// 6 less its sampled neighbours.
+MacroCells grid_of(glm::ivec3 dims) {
+    MacroCells cells;
+    cells.dims = dims;
+    cells.value_min.assign(std::size_t(dims.x) * std::size_t(dims.y) * std::size_t(dims.z), 0.0f);
+    cells.value_max = cells.value_min;
+    return cells;
+}
+
+TEST(SurfaceFaces, AreTheFacesBetweenASampledCellAndOneThatIsNot) {
+    const MacroCells cells = grid_of({3, 3, 3});
+    std::vector<std::uint8_t> sampled(cells.count(), 0);
+    EXPECT_TRUE(surface_faces(cells, sampled).empty());
+    sampled[cells.index({1, 1, 1})] = 1;                      // one cell: its six faces
+    std::vector<glm::ivec4> faces = surface_faces(cells, sampled);
+    ASSERT_EQ(faces.size(), 6u);
+    for (int face = 0; face < 6; ++face) EXPECT_EQ(faces[std::size_t(face)], glm::ivec4(1, 1, 1, face));
+    sampled[cells.index({2, 1, 1})] = 1;                      // two along x: ten, none between them
+    faces = surface_faces(cells, sampled);
+    EXPECT_EQ(faces.size(), 10u);
+    for (const glm::ivec4& f : faces) EXPECT_FALSE(f == glm::ivec4(1, 1, 1, 1) || f == glm::ivec4(2, 1, 1, 0));
+    std::fill(sampled.begin(), sampled.end(), std::uint8_t(1));   // all: the grid's outside only
+    faces = surface_faces(cells, sampled);
+    EXPECT_EQ(faces.size(), 54u);
+
+    const MacroCells random = grid_of({5, 4, 6});
+    std::mt19937 generator(7);
+    std::vector<std::uint8_t> some(random.count());
+    for (auto& s : some) s = std::uint8_t(generator() % 2);
+    std::size_t expected = 0;
+    for (int z = 0; z < 6; ++z)
+        for (int y = 0; y < 4; ++y)
+            for (int x = 0; x < 5; ++x) {
+                if (!some[random.index({x, y, z})]) continue;
+                int sampled_neighbours = 0;
+                for (const glm::ivec3 d : {glm::ivec3(1, 0, 0), glm::ivec3(0, 1, 0), glm::ivec3(0, 0, 1)})
+                    for (const int side : {-1, 1}) {
+                        const glm::ivec3 n = glm::ivec3(x, y, z) + side * d;
+                        if (glm::all(glm::greaterThanEqual(n, glm::ivec3(0))) && glm::all(glm::lessThan(n, random.dims)))
+                            sampled_neighbours += some[random.index(n)];
+                    }
+                expected += std::size_t(6 - sampled_neighbours);
+            }
+    faces = surface_faces(random, some);
+    EXPECT_EQ(faces.size(), expected);
+    for (const glm::ivec4& f : faces) {
+        const glm::ivec3 c(f);
+        EXPECT_TRUE(some[random.index(c)]);
+        glm::ivec3 beyond = c;
+        beyond[f.w / 2] += f.w % 2 ? 1 : -1;
+        const bool outside = beyond[f.w / 2] < 0 || beyond[f.w / 2] >= random.dims[f.w / 2];
+        EXPECT_TRUE(outside || !some[random.index(beyond)]) << c.x << " " << c.y << " " << c.z << " face " << f.w;
     }
 }
 
