@@ -72,7 +72,7 @@ inline void march(const VoxelRay& ray, float step_mm, Visit&& visit) {
     for (int k = 0; k < steps.full_steps; ++k, k_half += 1.0f) {
         if (!visit(ray.entry_voxel + k_half * step_voxel, step_mm)) return;
     }
-    // [exercise:residual_step] the last, shorter step: its midpoint and its own length (docs/02, eq. 2)
+    // [exercise:residual_step] the last, shorter step: its midpoint and its own length (docs/02, eq. 1)
     if (steps.residual_mm > 0.0f) {
         const float t = float(steps.full_steps) * step_mm + 0.5f * steps.residual_mm;
         visit(ray.entry_voxel + t * ray.direction_voxel, steps.residual_mm);

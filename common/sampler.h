@@ -41,7 +41,7 @@ struct VoxelGrid {
     }
 
     // Trilinear: the cell's corner i0 = floor(p) (kept one below the last centre so that i0 + 1
-    // exists), the weights f = p - i0 (docs/02, eq. 1).  The seven lerps run x, then y, then z.
+    // exists), the weights f = p - i0 (docs/02, eq. 2).  The seven lerps run x, then y, then z.
     // This is the innermost code of every CPU chapter: the strides and the corner offsets are
     // precomputed, and p >= 0 after the clamp, so int() is floor().
     float linear(glm::vec3 p) const {

@@ -184,7 +184,7 @@ int main(int argc, char** argv) {
                                            common.width, common.height, common.distance_scale);
         const int threads = resolve_threads(common);
 
-        // ---- one ray per pixel, sampled and reduced (docs/02, eq. 2-6) ------------------------
+        // ---- one ray per pixel, sampled and reduced (docs/02, eq. 1-6) ------------------------
         // The loop is compiled once per voxel type and reconstruction (visit_voxels), so the
         // per-sample code has no switch and no virtual call.
         Image image(common.width, common.height);

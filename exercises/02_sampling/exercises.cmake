@@ -1,7 +1,7 @@
 # Chapter 02's exercises (docs/02_sampling.md, "Exercises"; exercises/CMakeLists.txt).
 # Each gives exercise.02.NAME (the code as it is) and exercise.02.NAME.stub (must fail).
 
-# Exercise 4: the residual step at the end of every ray (docs/02, eq. 2): its length, its
+# Exercise 4: the residual step at the end of every ray (docs/02, eq. 1): its length, its
 # midpoint, no extra sample when the steps fit, checked on march() directly.
 vr_add_exercise(residual_step FILE common/ray_march.h
   GTEST check_residual_step.cpp)
