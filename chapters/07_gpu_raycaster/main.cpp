@@ -159,19 +159,13 @@ void set_uniforms(GLuint program, const Scene& scene, const Camera& camera) {
                 float(preintegrated.entries - 1) / (preintegrated.value_hi - preintegrated.value_lo));
 }
 
-// Whether a frame takes the ray bounds: --ray-bounds on (`bounds` given), a loop that walks
-// cells (not composite --preintegrate), and a camera the bounds hold for (ray_bounds_apply).
-bool takes_ray_bounds(const RayBoundsPass* bounds, bool mip, const Scene& scene, const Camera& camera) {
-    return bounds && (mip || !scene.preintegrate) &&
-           ray_bounds_apply(camera, scene.volume, ray_bounds_margin_voxels(camera, scene.volume));
-}
-
-// One frame: the ray bounds first (when the frame takes them), then every pixel of `target` runs
-// the fragment shader once.
-void draw(GLuint program, bool mip, const Scene& scene, const Camera& camera, const RenderTarget& target,
+// One frame: the ray bounds first, then every pixel of `target` runs the fragment shader once.
+// The frame takes the bounds (and says so: the result) with --ray-bounds on (`bounds` given), a
+// loop that walks cells (not composite --preintegrate) and a camera they hold for.
+bool draw(GLuint program, bool mip, const Scene& scene, const Camera& camera, const RenderTarget& target,
           RayBoundsPass* bounds) {
     const float margin_voxels = ray_bounds_margin_voxels(camera, scene.volume);
-    const bool use_ray_bounds = takes_ray_bounds(bounds, mip, scene, camera);
+    const bool use_ray_bounds = bounds && (mip || !scene.preintegrate) && ray_bounds_apply(camera, scene.volume, margin_voxels);
     if (use_ray_bounds) bounds->draw(mip ? scene.mip_surface : scene.composite_surface, scene.volume, camera, margin_voxels);
     target.bind();
     glUseProgram(program);
@@ -189,6 +183,7 @@ void draw(GLuint program, bool mip, const Scene& scene, const Camera& camera, co
     glActiveTexture(GL_TEXTURE4);
     glBindTexture(GL_TEXTURE_2D, use_ray_bounds ? bounds->texture() : 0);
     glDrawArrays(GL_TRIANGLES, 0, 3);   // the full-screen triangle (shaders/07_raycast.vert)
+    return use_ray_bounds;
 }
 
 // The shader variant: ray function, reconstruction, and chapter 05's options (shading and
@@ -385,8 +380,9 @@ int main(int argc, char** argv) {
                                            common.elevation_deg, common.fov_deg, common.width, common.height,
                                            common.distance_scale);
         RenderTarget target(common.width, common.height);
+        bool took_ray_bounds = false;   // for the report: whether the frames took them
         auto render = [&] {
-            draw(program, mip, scene, camera, target, bounds.get());
+            took_ray_bounds = draw(program, mip, scene, camera, target, bounds.get());
             glFinish();   // the frame is done when the pipeline is, not when the call returns
         };
         const auto t0 = std::chrono::steady_clock::now();
@@ -395,7 +391,7 @@ int main(int argc, char** argv) {
         else render();
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         check_gl("drawing");
-        const char* ray_bounds = takes_ray_bounds(bounds.get(), mip, scene, camera) ? "on" : "off";   // as drawn
+        const char* ray_bounds = took_ray_bounds ? "on" : "off";
         const Image image = target.read_image();
         const std::uint64_t samples = target.read_sample_count();
 
