@@ -230,28 +230,38 @@ def fail(message):
     sys.exit("compare_vtk: error: " + message)
 
 
-def check_vtk(args):
-    if not os.path.isfile(args.vtk_peer):
-        fail("VTK's timing script is missing: %s\n  shared/ should sit beside the repository "
-             "(REPO/../shared), or pass --vtk-peer PATH; or run with --no-vtk" % args.vtk_peer)
-    probe = [args.vtk_python, "-c", "import vtkmodules.vtkRenderingVolumeOpenGL2"]
+def vtk_problem(vtk_peer, vtk_python, vtk_volume, off_switch="--no-vtk"):
+    """Why VTK cannot run here (a message naming what is missing and how to get it), or None.
+    Makes VTK's volume with the peer's get_cranium.sh when it is missing; bench/sweep.py uses this
+    too, and goes on without VTK's points."""
+    if not os.path.isfile(vtk_peer):
+        return ("VTK's timing script is missing: %s\n  shared/ should sit beside the repository "
+                "(REPO/../shared), or pass --vtk-peer PATH; or run with %s" % (vtk_peer, off_switch))
+    probe = [vtk_python, "-c", "import vtkmodules.vtkRenderingVolumeOpenGL2"]
     try:
         ok = subprocess.run(probe, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode == 0
     except OSError:
         ok = False
     if not ok:
-        fail("VTK 9 is not importable by %s (python3-vtk9 not installed?)\n  install it with:  %s"
-             "\n  (or run with --no-vtk)" % (args.vtk_python, INSTALL_HINT))
+        return ("VTK 9 is not importable by %s (python3-vtk9 not installed?)\n  install it with:  %s"
+                "\n  (or run with %s)" % (vtk_python, INSTALL_HINT, off_switch))
     if not os.environ.get("DISPLAY") and not shutil.which("xvfb-run"):
-        fail("xvfb-run is missing and DISPLAY is unset (Debian's VTK needs an X server)\n"
-             "  install it with:  %s" % INSTALL_HINT)
-    if not os.path.isfile(args.vtk_volume):
-        getter = os.path.join(os.path.dirname(args.vtk_peer), "get_cranium.sh")
-        folder = os.path.dirname(os.path.abspath(args.vtk_volume))
-        print("compare_vtk: making %s with %s" % (args.vtk_volume, getter), file=sys.stderr)
+        return ("xvfb-run is missing and DISPLAY is unset (Debian's VTK needs an X server)\n"
+                "  install it with:  %s" % INSTALL_HINT)
+    if not os.path.isfile(vtk_volume):
+        getter = os.path.join(os.path.dirname(vtk_peer), "get_cranium.sh")
+        folder = os.path.dirname(os.path.abspath(vtk_volume))
+        print("making %s with %s" % (vtk_volume, getter), file=sys.stderr)
         if subprocess.run(["sh", getter, folder], stdout=sys.stderr).returncode != 0 \
-                or not os.path.isfile(args.vtk_volume):
-            fail("could not make VTK's volume %s with %s" % (args.vtk_volume, getter))
+                or not os.path.isfile(vtk_volume):
+            return "could not make VTK's volume %s with %s" % (vtk_volume, getter)
+    return None
+
+
+def check_vtk(args):
+    problem = vtk_problem(args.vtk_peer, args.vtk_python, args.vtk_volume)
+    if problem:
+        fail(problem)
 
 
 # ---- running one side --------------------------------------------------------------------------

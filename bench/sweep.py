@@ -11,18 +11,22 @@ Parts (--only, comma-separated; all by default):
               ct-composite, ct-mip: a converged image (chapter 04, resp. 05 --jitter off, at a
                   0.05 mm step without early termination).
             Errors: RMSE, max abs error, PSNR over RGB (bench/sweep_tool compare).
+            With python3-vtk9 (and ../shared/tools/vtk_peer), VTK 9.1's two mappers on the CT
+            scenes at the same steps, each against its own converged image (VTK at 0.05 mm),
+            over its 8-bit picture; --no-vtk leaves them out.
   ert       error and time against the early-termination threshold, at the default step.
   speedup   each acceleration switched on one after the other, one thread, then two (3 interleaved
             rounds, the median of their medians).
-  scaling   time against image side (128 .. 1024) and against volume side (sphere:64 .. 512).
+  scaling   time against image side (128 .. 1024) and against volume side (sphere:64 .. 512);
+            VTK's CPU mapper against image side too, when it runs.
   ch06      chapter 06 against chapters 04 (composite) and 02 (MIP) on the benchmark scene, six
             views, steps 0.4785 and 1.0 mm, interleaved.
 
 Writes bench/sweep_results/sweep.csv (--csv to name it), one row per run, progress on stderr.
 Charts: /usr/bin/python3 bench/sweep_plot.py  (docs/images/sweep_*.png).
 
-    /usr/bin/python3 bench/sweep.py --build-dir build/release          # everything (~20 min)
-    /usr/bin/python3 bench/sweep.py --quick                              # a subset (~4 min)
+    /usr/bin/python3 bench/sweep.py --build-dir build/release          # everything (~15 min)
+    /usr/bin/python3 bench/sweep.py --quick                              # a subset (~5 min)
 
 Run it on a quiet machine: every time is a median over frames, but other work still shows.
 """
@@ -37,10 +41,14 @@ import subprocess
 import sys
 import time
 
+import compare_vtk   # bench/, beside this script: VTK's set-up check (vtk_problem)
+
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CT = os.path.join(REPO, "data", "cranium", "cranium.nhdr")
 PHANTOM_TF = os.path.join(REPO, "data", "tf", "phantom.tf")
 CT_SPACING_MM = 0.9570312            # the CT's smallest voxel spacing
+VTK_METHODS = [("VTK CPU, fixed point", "cpu"), ("VTK GPU, llvmpipe", "gpu")]   # render.py --mapper
+VTK_MODES = {"composite": "composite", "max": "mip"}                              # render.py --mode
 PHANTOM_SPACING_MM = 200.0 / 255.0   # shepp-logan:256
 
 
@@ -78,6 +86,30 @@ class Sweep:
         command = [self.binary(chapter)] + options + ["--out", out]
         if frames > 0:
             command += ["--frames", str(frames)]
+        stats = {}
+        for line in self.run(command).splitlines():
+            if line.startswith("{"):
+                stats = json.loads(line)
+        return stats
+
+    def vtk_ready(self):
+        """Whether VTK's points can be measured; says once why not."""
+        if not hasattr(self, "vtk_skip"):
+            a = self.args
+            self.vtk_skip = "--no-vtk" if a.no_vtk else compare_vtk.vtk_problem(a.vtk_peer, a.vtk_python, a.vtk_volume)
+            if self.vtk_skip:
+                log("no VTK points:", self.vtk_skip)
+        return not self.vtk_skip
+
+    def render_vtk(self, mapper, mode, options, out, frames):
+        """VTK's peer script on the CT with our scene's camera and size (its own options are the same
+        words: --width, --height, --azimuth, --elevation); `options` holds ours, of which it takes those."""
+        take = {"--width", "--height", "--azimuth", "--elevation"}
+        picked = [w for i, w in enumerate(options) if w in take or (i > 0 and options[i - 1] in take)]
+        step = options[options.index("--step") + 1]
+        command = [self.args.vtk_python, self.args.vtk_peer, "--input", self.args.vtk_volume, "--mapper", mapper,
+                   "--mode", mode, "--sample-distance", step, "--warmup", "1", "--frames", str(max(frames, 1)),
+                   "--out", out] + picked
         stats = {}
         for line in self.run(command).splitlines():
             if line.startswith("{"):
@@ -198,7 +230,36 @@ def accuracy_sweep(sweep):
                              threads=threads,
                              msamples_per_s_per_core=samples / median / 1e3 / threads if median else "",
                              rmse=error["rmse"], max=error["max"], psnr=error["psnr"])
+        if not scene["truth"] and sweep.vtk_ready():
+            vtk_accuracy(sweep, scene, steps, frames)
         sweep.write_csv()
+
+
+def vtk_accuracy(sweep, scene, steps, frames):
+    """VTK's points on the CT scenes: each mapper at each step against its own converged image (the
+    issue's reading, as bench/compare_vtk.py --accuracy), over VTK's 8-bit picture as shown. The
+    phantom scene has none: the peer script knows the CT's two transfer functions only."""
+    mode = VTK_MODES[scene["ray"]]
+    converged = "0.1" if sweep.args.quick else "0.05"
+    for name, mapper in VTK_METHODS:
+        reference = os.path.join(sweep.args.work, "%s_vtk_%s%s_reference.png" % (
+            scene["name"], mapper, "_quick" if sweep.args.quick else ""))
+        try:
+            if not os.path.exists(reference) or sweep.args.fresh:
+                log("reference:", scene["name"], name, "converged: step %s mm" % converged)
+                sweep.render_vtk(mapper, mode, scene["options"] + ["--step", converged], reference, 1)
+            for step_voxels in steps:
+                step_mm = step_voxels * scene["spacing"]
+                out = os.path.join(sweep.args.work, "%s_%s_%g.png" % (scene["name"], safe(name), step_voxels))
+                stats = sweep.render_vtk(mapper, mode, scene["options"] + ["--step", "%.6g" % step_mm], out,
+                                         frames if step_voxels >= 0.35 else 1)
+                error = sweep.compare(out, reference)
+                sweep.record(part="accuracy", scene=scene["name"], method=name, chapter="vtk-" + mapper,
+                             step_voxels=step_voxels, step_mm=step_mm, median_ms=stats.get("median_ms"),
+                             threads=stats.get("threads"), reference="own converged", rmse=error["rmse"],
+                             max=error["max"], psnr=error["psnr"])
+        except RuntimeError as e:
+            log("FAILED", name, str(e).splitlines()[0])
 
 
 def ert_sweep(sweep):
@@ -290,6 +351,17 @@ def scaling_sweep(sweep):
                                  os.path.join(sweep.args.work, "scaling.png"), frames)
             sweep.record(part="scaling", scene="image side", method=chapter, side=side,
                          median_ms=stats.get("median_ms"), samples=stats.get("samples"))
+    if os.path.exists(CT) and sweep.vtk_ready():
+        for side in ([128, 256, 512] if sweep.args.quick else [128, 256, 512, 1024]):
+            options = ["--width", str(side), "--height", str(side), "--step", "%.7g" % (CT_SPACING_MM / 2)]
+            try:
+                stats = sweep.render_vtk("cpu", "composite", options, os.path.join(sweep.args.work, "scaling_vtk.png"),
+                                         frames)
+            except RuntimeError as e:
+                log("FAILED VTK scaling", str(e).splitlines()[0])
+                break
+            sweep.record(part="scaling", scene="image side", method=VTK_METHODS[0][0], side=side,
+                         median_ms=stats.get("median_ms"))
     for chapter, options in [("05_making_it_right", ["--ray", "max", "--jitter", "off"]),
                              ("06_making_it_fast", ["--ray", "max"])]:
         for n in ([64, 128, 256] if sweep.args.quick else [64, 128, 256, 384, 512]):
@@ -347,6 +419,13 @@ def main():
     parser.add_argument("--fresh", action="store_true", help="remake the references")
     parser.add_argument("--only", default="accuracy,ert,speedup,scaling,ch06",
                         help="comma-separated parts: accuracy, ert, speedup, scaling, ch06")
+    parser.add_argument("--no-vtk", action="store_true", help="leave out VTK's points")
+    parser.add_argument("--vtk-peer", default=os.path.join(os.path.dirname(REPO), "shared", "tools", "vtk_peer",
+                                                           "render.py"),
+                        help="VTK's script (default: REPO/../shared/tools/vtk_peer/render.py)")
+    parser.add_argument("--vtk-python", default="/usr/bin/python3", help="interpreter that has python3-vtk9")
+    parser.add_argument("--vtk-volume", default=os.path.join(REPO, "build", "bench-data", "cranium.nrrd"),
+                        help="VTK's copy of the CT; made by the peer's get_cranium.sh when missing")
     args = parser.parse_args()
     args.build_dir = os.path.abspath(args.build_dir)
     sweep = Sweep(args)

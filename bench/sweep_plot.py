@@ -12,6 +12,8 @@ sweep_convergence.png (error against step, with O(h) and O(h^2) drawn), sweep_er
 time against the early-termination threshold), sweep_speedup.png (each acceleration's speed-up),
 sweep_scaling.png (time against image and volume size, with the expected slopes) and
 sweep_ch06.png (chapter 06 against its baselines, per view), for the parts the CSV holds.
+VTK's points, where the sweep measured them, are the dashed curves with crosses: their errors are
+against VTK's own converged image, and the Pareto front is drawn over every point, VTK's included.
 """
 import argparse
 import csv
@@ -39,6 +41,13 @@ def number(row, key):
 def read(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
+
+
+def style(method):
+    """VTK's curves (bench/sweep.py, when python3-vtk9 ran) dashed with crosses, apart from ours."""
+    if method.startswith("VTK"):
+        return dict(fmt="x--", color="black" if "CPU" in method else "dimgrey", label=method + " (own converged ref.)")
+    return dict(fmt="o-", color=None, label=method)
 
 
 def pareto(points):
@@ -70,7 +79,9 @@ def plot_pareto(rows, out):
             rs = sorted(rs, key=lambda r: number(r, "step_voxels"))
             t = [number(r, "median_ms") for r in rs]
             e = [max(number(r, "rmse"), 1e-7) for r in rs]
-            ax.plot(t, e, "o-", ms=3.5, lw=1.2, label=method)
+            look = style(method)
+            ax.plot(t, e, look["fmt"], ms=4.5 if look["color"] else 3.5, lw=1.2, color=look["color"],
+                    label=look["label"])
             everything += list(zip(t, e))
         front = pareto(everything)
         ax.step([p[0] for p in front], [p[1] for p in front], "k--", where="post", lw=1.0, alpha=0.7,
@@ -101,13 +112,15 @@ def plot_convergence(rows, out):
             rs = sorted(rs, key=lambda r: number(r, "step_voxels"))
             h = [number(r, "step_voxels") for r in rs]
             e = [max(number(r, "rmse"), 1e-7) for r in rs]
-            ax.plot(h, e, "o-", ms=3.5, lw=1.2, label=method)
+            look = style(method)
+            ax.plot(h, e, look["fmt"], ms=4.5 if look["color"] else 3.5, lw=1.2, color=look["color"],
+                    label=look["label"])
             if method == "trilinear" and len(h) > 2:
                 anchor = (h[len(h) // 2], e[len(e) // 2])
         if anchor:
             hs = [0.1, 4.0]
-            for order, style in [(1, ":"), (2, "-.")]:
-                ax.plot(hs, [anchor[1] * (x / anchor[0]) ** order for x in hs], "k" + style, lw=1.0,
+            for order, dash in [(1, ":"), (2, "-.")]:
+                ax.plot(hs, [anchor[1] * (x / anchor[0]) ** order for x in hs], "k" + dash, lw=1.0,
                         label="O(h)" if order == 1 else "O(h²)")
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -213,7 +226,8 @@ def plot_scaling(rows, out):
             rs = sorted(rs, key=lambda r: number(r, "side"))
             n = [number(r, "side") for r in rs]
             t = [number(r, "median_ms") for r in rs]
-            ax.plot(n, t, "o-", label=method)
+            look = style(method)
+            ax.plot(n, t, look["fmt"], color=look["color"], label=method)
             ax.plot([n[0], n[-1]], [t[-1] * (n[0] / n[-1]) ** slope, t[-1]], ":", color="grey", lw=1)
         ax.plot([], [], ":", color="grey", label="slope %d (expected)" % slope)
         ax.set_xscale("log")

@@ -82,7 +82,14 @@ if(Python3_Interpreter_FOUND)
       ${CMAKE_SOURCE_DIR}/bench/results/vtk_compare_ch06_lanes_show_1mm_c.md)
   set_tests_properties(bench.vtk_rounds_bad_file PROPERTIES PASS_REGULAR_EXPRESSION
     "vtk_rounds: [^\n]*vtk_compare_ch06_lanes_show_1mm_c\\.md line 1: not a compare_vtk\\.py result line")
-  set_tests_properties(bench.smoke bench.smoke_missing_vtk_peer bench.smoke_extra_row bench.smoke_nothing_measured bench.ab_smoke
+  # bench/sweep.py's quickest part, with VTK's script missing: it says once why VTK's points are
+  # left out and still measures its own rows (it must not stop, nor leave them out silently).
+  add_test(NAME bench.sweep_without_vtk
+    COMMAND sh -c "\"$1\" \"$2\" --quick --only scaling --build-dir \"$3\" --vtk-peer \"$4/no_such_dir/render.py\" --results \"$4\" --work \"$4/work\" --csv scaling.csv && grep -c '^scaling,image side,06_making_it_fast,' \"$4/scaling.csv\""
+      sh ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/sweep.py ${CMAKE_BINARY_DIR} ${bench_out}/results_sweep)
+  set_tests_properties(bench.sweep_without_vtk PROPERTIES PASS_REGULAR_EXPRESSION
+    "sweep: no VTK points: VTK's timing script is missing: [^\n]*no_such_dir.*\n3\n")
+  set_tests_properties(bench.smoke bench.smoke_missing_vtk_peer bench.sweep_without_vtk bench.smoke_extra_row bench.smoke_nothing_measured bench.ab_smoke
     bench.ab_reports_a_changed_image bench.ab_two_builds bench.ab_variant_build_missing bench.vtk_display_model
     bench.vtk_raw_image_needs_peer bench.vtk_rounds bench.vtk_rounds_bad_file bench.plot_latest_run
     PROPERTIES LABELS bench-smoke)
