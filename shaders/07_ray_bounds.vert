@@ -1,13 +1,14 @@
 #version 330 core
 // Chapter 07's ray bounds (docs/07_gpu_raycaster.md, "Where each ray starts and stops"): chapter
 // 06's eq. 6 drawn the GPU's way.  The surface of the region of cells the walk may sample (the
-// faces between such a cell and one it skips, or the outside; ray_bounds_pass.cpp) as two
-// triangles a face: each face pushed out by margin_voxels and widened by as much on each side, so
-// that the faces close around the region widened by margin_voxels.  No depth test and no
-// culling: 07_ray_bounds.frag keeps per pixel the nearest and the farthest face.
+// faces between such a cell and one it skips, or the outside, merged into rectangles where they
+// lie in one plane; ray_bounds_pass.cpp) as two triangles a rectangle: each pushed out by
+// margin_voxels and widened by twice that on each side, so that the quads close around the region
+// widened by margin_voxels, crossing at its edges.  No depth test and no culling:
+// 07_ray_bounds.frag keeps per pixel the nearest and the farthest face.
 
-layout(location = 0) in vec3 corner_voxel;   // a corner of a face, voxel coordinates
-layout(location = 1) in vec3 outward;        // the way margin_voxels moves it: -1 or 1 on each axis
+layout(location = 0) in vec3 corner_voxel;   // a corner of a rectangle, voxel coordinates
+layout(location = 1) in vec3 outward;        // margins it moves by: -1 or 1 across, -2 or 2 along it
 
 uniform float margin_voxels;       // faces pushed out and widened by this much (ray_bounds_pass.h)
 uniform vec3 spacing_mm;           // voxel coordinates -> world mm

@@ -86,9 +86,10 @@ struct Scene {
 
 // The surface of the cells a ray may sample, for the ray bounds to draw (ray_bounds_pass.h): for
 // composite the visible cells, for MIP those brighter than the window's black, as the shader's
-// two skip tests decide (docs/06, eq. 1-2).
+// two skip tests decide (docs/06, eq. 1-2), its faces merged into rectangles where they lie in one plane.
 void upload_surface(const VolumeTexture& volume, const std::vector<std::uint8_t>& sampled, SurfaceMesh& mesh) {
-    upload_surface_mesh(surface_faces(volume.cells, sampled), volume.cells, volume.dims, mesh);
+    const std::vector<FaceRectangle> rectangles = merge_coplanar_faces(surface_faces(volume.cells, sampled), volume.cells.dims);
+    upload_surface_mesh(rectangles, volume.cells, volume.dims, mesh);
 }
 
 // The table of chapter 04: over the volume's value range, opacity corrected for the step.

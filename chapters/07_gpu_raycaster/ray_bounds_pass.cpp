@@ -23,29 +23,73 @@ std::vector<glm::ivec4> surface_faces(const MacroCells& cells, const std::vector
     return faces;
 }
 
-void upload_surface_mesh(const std::vector<glm::ivec4>& faces, const MacroCells& cells, glm::ivec3 dims,
+std::vector<FaceRectangle> merge_coplanar_faces(const std::vector<glm::ivec4>& faces, glm::ivec3 cell_dims) {
+    // Per side and plane, the faces as a grid of cells_uv; each rectangle grows from the first
+    // face not yet taken, along u as far as faces go on, then along v while whole rows of that
+    // width do (greedy: not the fewest rectangles, but few, and every face in exactly one).
+    const auto at = [&](glm::ivec3 c, int face) {
+        return ((std::size_t(c.z) * std::size_t(cell_dims.y) + std::size_t(c.y)) * std::size_t(cell_dims.x) +
+                std::size_t(c.x)) * 6 + std::size_t(face);
+    };
+    std::vector<std::uint8_t> left(std::size_t(cell_dims.x) * std::size_t(cell_dims.y) * std::size_t(cell_dims.z) * 6, 0);
+    for (const glm::ivec4& f : faces) left[at(glm::ivec3(f), f.w)] = 1;
+    std::vector<FaceRectangle> rectangles;
+    for (const glm::ivec4& f : faces) {
+        const glm::ivec3 first(f);
+        if (!left[at(first, f.w)]) continue;   // already in a rectangle
+        const int axis = f.w / 2, u = (axis + 1) % 3, v = (axis + 2) % 3;
+        const auto free_face = [&](int du, int dv) {
+            glm::ivec3 c = first;
+            c[u] += du;
+            c[v] += dv;
+            return c[u] < cell_dims[u] && c[v] < cell_dims[v] && left[at(c, f.w)];
+        };
+        glm::ivec2 extent(1, 1);
+        while (free_face(extent.x, 0)) ++extent.x;
+        for (bool whole_row = true; whole_row; ) {
+            for (int du = 0; du < extent.x && whole_row; ++du) whole_row = free_face(du, extent.y);
+            if (whole_row) ++extent.y;
+        }
+        for (int dv = 0; dv < extent.y; ++dv)
+            for (int du = 0; du < extent.x; ++du) {
+                glm::ivec3 c = first;
+                c[u] += du;
+                c[v] += dv;
+                left[at(c, f.w)] = 0;
+            }
+        rectangles.push_back({first, f.w, extent});
+    }
+    return rectangles;
+}
+
+void upload_surface_mesh(const std::vector<FaceRectangle>& rectangles, const MacroCells& cells, glm::ivec3 dims,
                          SurfaceMesh& mesh) {
     struct Vertex { glm::vec3 corner_voxel, outward; };
     std::vector<Vertex> vertices;
     std::vector<GLuint> indices;
-    vertices.reserve(4 * faces.size());
-    indices.reserve(6 * faces.size());
+    vertices.reserve(4 * rectangles.size());
+    indices.reserve(6 * rectangles.size());
     const float side = float(cells.cell_voxels);
-    for (const glm::ivec4& face : faces) {
-        // The cell's box, the last cells cut at the volume's; the face on `axis`, near or far.
-        const glm::vec3 lo = glm::vec3(glm::ivec3(face)) * side;
-        const glm::vec3 hi = glm::min(lo + side, glm::vec3(dims - 1));
-        const int axis = face.w / 2, u = (axis + 1) % 3, v = (axis + 2) % 3;
-        const bool far_side = face.w & 1;
+    for (const FaceRectangle& rectangle : rectangles) {
+        // The box of its cells, the last cells cut at the volume's; the face on `axis`, near or far.
+        const int axis = rectangle.face / 2, u = (axis + 1) % 3, v = (axis + 2) % 3;
+        glm::ivec3 cells_across(1);
+        cells_across[u] = rectangle.cells_uv.x;
+        cells_across[v] = rectangle.cells_uv.y;
+        const glm::vec3 lo = glm::vec3(rectangle.first_cell) * side;
+        const glm::vec3 hi = glm::min(lo + glm::vec3(cells_across) * side, glm::vec3(dims - 1));
+        const bool far_side = rectangle.face & 1;
         const GLuint first = GLuint(vertices.size());
+        // Pushed out by one margin, widened by two: at an edge of the region two rectangles cross
+        // (ray_bounds_pass.h), for they need not meet there vertex to vertex.
         for (int corner = 0; corner < 4; ++corner) {
             Vertex vertex;
             vertex.corner_voxel[axis] = far_side ? hi[axis] : lo[axis];
             vertex.outward[axis] = far_side ? 1.0f : -1.0f;
             vertex.corner_voxel[u] = corner & 1 ? hi[u] : lo[u];
-            vertex.outward[u] = corner & 1 ? 1.0f : -1.0f;
+            vertex.outward[u] = corner & 1 ? 2.0f : -2.0f;
             vertex.corner_voxel[v] = corner & 2 ? hi[v] : lo[v];
-            vertex.outward[v] = corner & 2 ? 1.0f : -1.0f;
+            vertex.outward[v] = corner & 2 ? 2.0f : -2.0f;
             vertices.push_back(vertex);
         }
         for (GLuint corner : {0u, 1u, 2u, 2u, 1u, 3u}) indices.push_back(first + corner);
@@ -73,7 +117,7 @@ float ray_bounds_margin_voxels(const Camera& camera, const VolumeTexture& volume
 
 bool ray_bounds_apply(const Camera& camera, const VolumeTexture& volume, float margin_voxels) {
     const glm::dvec3 eye_voxel = camera.eye_mm / volume.spacing_mm;
-    const double reach = 2.0 * margin_voxels;   // twice the widening: clear of it
+    const double reach = 4.0 * margin_voxels;   // twice the widening (two margins): clear of it
     return glm::any(glm::lessThan(eye_voxel, glm::dvec3(-reach))) ||
            glm::any(glm::greaterThan(eye_voxel, glm::dvec3(volume.dims - 1) + reach));
 }

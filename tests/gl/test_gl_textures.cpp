@@ -8,10 +8,12 @@
 // llvmpipe R8 filters with 8-bit weights, R16 and R32F with float weights (accuracy.md s. 7).
 //
 // No test skips: a machine without an OSMesa context fails here, with the reason.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -375,6 +377,48 @@ TEST(SurfaceFaces, AreTheFacesBetweenASampledCellAndOneThatIsNot) {
         const bool outside = beyond[f.w / 2] < 0 || beyond[f.w / 2] >= random.dims[f.w / 2];
         EXPECT_TRUE(outside || !some[random.index(beyond)]) << c.x << " " << c.y << " " << c.z << " face " << f.w;
     }
+}
+
+// merge_coplanar_faces puts every face in exactly one rectangle, and a rectangle holds faces only:
+// by hand (a full grid: one rectangle a side; two cells: the faces along their pair merge) and on
+// the random grid above, each rectangle's faces counted against the list.
+TEST(SurfaceFaces, MergeIntoRectanglesThatHoldEachFaceOnce) {
+    const MacroCells cells = grid_of({3, 3, 3});
+    std::vector<std::uint8_t> sampled(cells.count(), 1);
+    std::vector<FaceRectangle> rectangles = merge_coplanar_faces(surface_faces(cells, sampled), cells.dims);
+    ASSERT_EQ(rectangles.size(), 6u);
+    for (const FaceRectangle& r : rectangles) EXPECT_EQ(r.cells_uv, glm::ivec2(3, 3)) << "face " << r.face;
+    std::fill(sampled.begin(), sampled.end(), std::uint8_t(0));
+    sampled[cells.index({1, 1, 1})] = sampled[cells.index({2, 1, 1})] = 1;   // two along x
+    rectangles = merge_coplanar_faces(surface_faces(cells, sampled), cells.dims);
+    EXPECT_EQ(rectangles.size(), 6u);   // the two x ends, and a 2 x 1 on each of the other four sides
+    for (const FaceRectangle& r : rectangles)
+        EXPECT_EQ(r.cells_uv, r.face / 2 == 0 ? glm::ivec2(1, 1) : r.face / 2 == 1 ? glm::ivec2(1, 2) : glm::ivec2(2, 1))
+            << "face " << r.face;
+
+    const MacroCells random = grid_of({5, 4, 6});
+    std::mt19937 generator(7);
+    std::vector<std::uint8_t> some(random.count());
+    for (auto& s : some) s = std::uint8_t(generator() % 2);
+    const std::vector<glm::ivec4> faces = surface_faces(random, some);
+    rectangles = merge_coplanar_faces(faces, random.dims);
+    EXPECT_LT(rectangles.size(), faces.size());
+    std::map<std::array<int, 4>, int> times_covered;
+    for (const glm::ivec4& f : faces) times_covered[{f.x, f.y, f.z, f.w}] = 0;
+    for (const FaceRectangle& r : rectangles) {
+        const int axis = r.face / 2, u = (axis + 1) % 3, v = (axis + 2) % 3;
+        for (int dv = 0; dv < r.cells_uv.y; ++dv)
+            for (int du = 0; du < r.cells_uv.x; ++du) {
+                glm::ivec3 c = r.first_cell;
+                c[u] += du;
+                c[v] += dv;
+                const auto face = times_covered.find({c.x, c.y, c.z, r.face});
+                ASSERT_NE(face, times_covered.end()) << "no face at " << c.x << " " << c.y << " " << c.z << " side " << r.face;
+                ++face->second;
+            }
+    }
+    for (const auto& [face, times] : times_covered)
+        EXPECT_EQ(times, 1) << face[0] << " " << face[1] << " " << face[2] << " side " << face[3];
 }
 
 }  // namespace
