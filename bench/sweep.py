@@ -25,7 +25,7 @@ Parts (--only, comma-separated; all by default):
 Writes bench/sweep_results/sweep.csv (--csv to name it), one row per run, progress on stderr.
 Charts: /usr/bin/python3 bench/sweep_plot.py  (docs/images/sweep_*.png).
 
-    /usr/bin/python3 bench/sweep.py --build-dir build/release          # everything (~15 min)
+    /usr/bin/python3 bench/sweep.py --build-dir build/release          # everything (~10 min)
     /usr/bin/python3 bench/sweep.py --quick                              # a subset (~5 min)
 
 Run it on a quiet machine: every time is a median over frames, but other work still shows.
@@ -73,8 +73,12 @@ class Sweep:
             sys.exit("sweep: %s is missing: cmake --build %s --target sweep_tool" % (path, self.args.build_dir))
         return path
 
-    def run(self, command):
-        result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    def run(self, command, timeout_s=900):
+        try:
+            result = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                    timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            raise RuntimeError("timed out after %d s: %s" % (timeout_s, " ".join(map(shlex.quote, command))))
         if result.returncode != 0:
             raise RuntimeError("failed (%d): %s\n%s" % (result.returncode, " ".join(map(shlex.quote, command)),
                                                          result.stdout[-2000:]))
@@ -96,7 +100,12 @@ class Sweep:
         """Whether VTK's points can be measured; says once why not."""
         if not hasattr(self, "vtk_skip"):
             a = self.args
-            self.vtk_skip = "--no-vtk" if a.no_vtk else compare_vtk.vtk_problem(a.vtk_peer, a.vtk_python, a.vtk_volume)
+            if a.no_vtk:
+                self.vtk_skip = "--no-vtk"
+            elif not os.path.exists(CT):
+                self.vtk_skip = "no CT at %s (data/get_cranium.sh): VTK renders the CT only" % CT
+            else:
+                self.vtk_skip = compare_vtk.vtk_problem(a.vtk_peer, a.vtk_python, a.vtk_volume)
             if self.vtk_skip:
                 log("no VTK points:", self.vtk_skip)
         return not self.vtk_skip
@@ -106,7 +115,7 @@ class Sweep:
         words: --width, --height, --azimuth, --elevation); `options` holds ours, of which it takes those."""
         take = {"--width", "--height", "--azimuth", "--elevation"}
         picked = [w for i, w in enumerate(options) if w in take or (i > 0 and options[i - 1] in take)]
-        step = options[options.index("--step") + 1]
+        step = options[options.index("--step") + 1]   # the scenes have no --step of their own
         command = [self.args.vtk_python, self.args.vtk_peer, "--input", self.args.vtk_volume, "--mapper", mapper,
                    "--mode", mode, "--sample-distance", step, "--warmup", "1", "--frames", str(max(frames, 1)),
                    "--out", out] + picked
@@ -253,6 +262,8 @@ def vtk_accuracy(sweep, scene, steps, frames):
                 out = os.path.join(sweep.args.work, "%s_%s_%g.png" % (scene["name"], safe(name), step_voxels))
                 stats = sweep.render_vtk(mapper, mode, scene["options"] + ["--step", "%.6g" % step_mm], out,
                                          frames if step_voxels >= 0.35 else 1)
+                if stats.get("median_ms") is None:
+                    raise RuntimeError("no time in the output of VTK's script")
                 error = sweep.compare(out, reference)
                 sweep.record(part="accuracy", scene=scene["name"], method=name, chapter="vtk-" + mapper,
                              step_voxels=step_voxels, step_mm=step_mm, median_ms=stats.get("median_ms"),
@@ -351,7 +362,7 @@ def scaling_sweep(sweep):
                                  os.path.join(sweep.args.work, "scaling.png"), frames)
             sweep.record(part="scaling", scene="image side", method=chapter, side=side,
                          median_ms=stats.get("median_ms"), samples=stats.get("samples"))
-    if os.path.exists(CT) and sweep.vtk_ready():
+    if sweep.vtk_ready():
         for side in ([128, 256, 512] if sweep.args.quick else [128, 256, 512, 1024]):
             options = ["--width", str(side), "--height", str(side), "--step", "%.7g" % (CT_SPACING_MM / 2)]
             try:

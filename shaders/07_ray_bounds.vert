@@ -10,7 +10,7 @@
 layout(location = 0) in vec3 corner_voxel;   // a corner of a rectangle, voxel coordinates
 layout(location = 1) in vec3 outward;        // margins it moves by: -1 or 1 across, -2 or 2 along it
 
-uniform float margin_voxels;       // faces pushed out and widened by this much (ray_bounds_pass.h)
+uniform float margin_voxels;       // pushed out by this much, widened by twice it (ray_bounds_pass.h)
 uniform vec3 spacing_mm;           // voxel coordinates -> world mm
 uniform vec3 eye_mm;               // the camera, world mm (common/camera.h)
 uniform vec3 forward;

@@ -27,22 +27,23 @@ std::vector<FaceRectangle> merge_coplanar_faces(const std::vector<glm::ivec4>& f
     // Per side and plane, the faces as a grid of cells_uv; each rectangle grows from the first
     // face not yet taken, along u as far as faces go on, then along v while whole rows of that
     // width do (greedy: not the fewest rectangles, but few, and every face in exactly one).
+    // not_taken per cell and side: MacroCells::index(c) * 6 + face.
     const auto at = [&](glm::ivec3 c, int face) {
         return ((std::size_t(c.z) * std::size_t(cell_dims.y) + std::size_t(c.y)) * std::size_t(cell_dims.x) +
                 std::size_t(c.x)) * 6 + std::size_t(face);
     };
-    std::vector<std::uint8_t> left(std::size_t(cell_dims.x) * std::size_t(cell_dims.y) * std::size_t(cell_dims.z) * 6, 0);
-    for (const glm::ivec4& f : faces) left[at(glm::ivec3(f), f.w)] = 1;
+    std::vector<std::uint8_t> not_taken(std::size_t(cell_dims.x) * std::size_t(cell_dims.y) * std::size_t(cell_dims.z) * 6, 0);
+    for (const glm::ivec4& f : faces) not_taken[at(glm::ivec3(f), f.w)] = 1;
     std::vector<FaceRectangle> rectangles;
     for (const glm::ivec4& f : faces) {
         const glm::ivec3 first(f);
-        if (!left[at(first, f.w)]) continue;   // already in a rectangle
+        if (!not_taken[at(first, f.w)]) continue;   // already in a rectangle
         const int axis = f.w / 2, u = (axis + 1) % 3, v = (axis + 2) % 3;
         const auto free_face = [&](int du, int dv) {
             glm::ivec3 c = first;
             c[u] += du;
             c[v] += dv;
-            return c[u] < cell_dims[u] && c[v] < cell_dims[v] && left[at(c, f.w)];
+            return c[u] < cell_dims[u] && c[v] < cell_dims[v] && not_taken[at(c, f.w)];
         };
         glm::ivec2 extent(1, 1);
         while (free_face(extent.x, 0)) ++extent.x;
@@ -55,7 +56,7 @@ std::vector<FaceRectangle> merge_coplanar_faces(const std::vector<glm::ivec4>& f
                 glm::ivec3 c = first;
                 c[u] += du;
                 c[v] += dv;
-                left[at(c, f.w)] = 0;
+                not_taken[at(c, f.w)] = 0;
             }
         rectangles.push_back({first, f.w, extent});
     }
@@ -81,7 +82,8 @@ void upload_surface_mesh(const std::vector<FaceRectangle>& rectangles, const Mac
         const bool far_side = rectangle.face & 1;
         const GLuint first = GLuint(vertices.size());
         // Pushed out by one margin, widened by two: at an edge of the region two rectangles cross
-        // (ray_bounds_pass.h), for they need not meet there vertex to vertex.
+        // (ray_bounds_pass.h), for they need not meet there vertex to vertex.  So `outward` is not
+        // a unit direction but the margins each corner moves by along each axis.
         for (int corner = 0; corner < 4; ++corner) {
             Vertex vertex;
             vertex.corner_voxel[axis] = far_side ? hi[axis] : lo[axis];

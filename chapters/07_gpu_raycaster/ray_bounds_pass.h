@@ -22,7 +22,8 @@
 //    share an edge, vertex for vertex.  Merged rectangles do not: at an edge of the region one
 //    rectangle's side can meet two of the other side's, a T-junction, and along it a pixel centre
 //    can fall between the two by the rounding of the vertices.  Quads that only met there (widened
-//    by one margin) lost one pixel of the benchmark's view 2 that way (docs/07, "Boxes or faces").
+//    by one margin) lost one pixel of the benchmark's view 2 that way (docs/07, "Why cross and
+//    not meet").
 //  * With the eye inside the volume (or near enough that the widened region may hold it) the
 //    argument fails: ray_bounds_apply says so, and the raycaster walks the whole ray.
 // Chapter 06 draws the same bounds on the CPU from its border cells' rectangles (common/ray_bounds.h).
@@ -45,7 +46,7 @@ std::vector<glm::ivec4> surface_faces(const MacroCells& cells, const std::vector
 // The faces merged into rectangles: faces of one side (`face`, as above) in one plane that make
 // up a rectangle of cells_uv cells along the two other axes, u = axis + 1 and v = axis + 2 (mod 3),
 // from the face of first_cell.  On llvmpipe each triangle costs, whatever its size (docs/07,
-// "Boxes or faces"); widened by the margin, a rectangle covers what its faces' quads covered.
+// "Boxes or faces"); widened as they are, a rectangle covers what its faces' quads would.
 struct FaceRectangle {
     glm::ivec3 first_cell;
     int face;

@@ -87,7 +87,7 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME bench.sweep_without_vtk
     COMMAND sh -c "\"$1\" \"$2\" --quick --only scaling --build-dir \"$3\" --vtk-peer \"$4/no_such_dir/render.py\" --results \"$4\" --work \"$4/work\" --csv scaling.csv && grep -c '^scaling,image side,06_making_it_fast,' \"$4/scaling.csv\""
       sh ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/bench/sweep.py ${CMAKE_BINARY_DIR} ${bench_out}/results_sweep)
-  set_tests_properties(bench.sweep_without_vtk PROPERTIES PASS_REGULAR_EXPRESSION
+  set_tests_properties(bench.sweep_without_vtk PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION
     "sweep: no VTK points: VTK's timing script is missing: [^\n]*no_such_dir.*\n3\n")
   set_tests_properties(bench.smoke bench.smoke_missing_vtk_peer bench.sweep_without_vtk bench.smoke_extra_row bench.smoke_nothing_measured bench.ab_smoke
     bench.ab_reports_a_changed_image bench.ab_two_builds bench.ab_variant_build_missing bench.vtk_display_model

@@ -726,8 +726,8 @@ TEST_F(Ch07, SkippingEmptySpaceChangesNothing) {
 // from above: the eye 122 mm from the centre of the 200 mm cube, 106 mm above it and so outside,
 // but the cube's two upper corners on its side reach 137 mm along the eye's direction, behind the
 // eye's plane: faces cross that plane and are clipped.  Two
-// phantoms, shaded and nearest.  And the benchmark's view 2 (512 x 512), where quads that only met
-// at the region's edges, at T-junctions, lost a pixel (ray_bounds_pass.h).  The line printed must say the bounds were taken; from inside the
+// phantoms, shaded and nearest.  And the benchmark's view 2 (512 x 512) at both steps, where quads
+// that only met at the region's edges, at T-junctions, lost a pixel (ray_bounds_pass.h).  The line printed must say the bounds were taken; from inside the
 // volume they are off (the CPU-against-GPU tests above look from inside).
 TEST_F(Ch07, RayBoundsChangeNothing) {
     const std::vector<std::string> ct_view = {"--volume", kCranium, "--width", "160", "--height", "120"};
@@ -741,7 +741,8 @@ TEST_F(Ch07, RayBoundsChangeNothing) {
         {"--volume", "shepp-logan:64", "--width", "96", "--height", "96", "--azimuth", "25", "--elevation", "15", "--shade"},
         {"--volume", "aniso-sphere:33", "--width", "96", "--height", "80", "--azimuth", "-70", "--elevation", "40",
          "--interp", "nearest"},
-        {"--volume", kCranium, "--azimuth", "94.959", "--elevation", "-29.392"}};
+        {"--volume", kCranium, "--azimuth", "94.959", "--elevation", "-29.392"},
+        {"--volume", kCranium, "--azimuth", "94.959", "--elevation", "-29.392", "--step", "1.0"}};
     for (const std::string ray : {"composite", "max"})
         for (std::size_t v = 0; v < cases.size(); ++v) {
             const std::vector<std::string> args = cases[v] + std::vector<std::string>{"--ray", ray};
