@@ -2,12 +2,14 @@
 """The speed-vs-accuracy sweep (docs/speed_vs_accuracy.md): every method, time per frame and error.
 
 Parts (--only, comma-separated; all by default):
-  accuracy  each method (a chapter binary and its options) at steps of 0.1 .. 4 voxels, on three
+  accuracy  each method (a chapter binary and its options) at steps of 0.1 .. 4 voxels, on five
             scenes; time per frame (--frames F: the chapter's JSON line, median) and the error of
             its float image (the same run's --out X.exr) against the scene's reference:
-              shepp-composite: the exact image of the analytic phantom (bench/sweep_tool truth:
-                  exact emission-absorption through its piecewise-constant segments,
-                  tests/support/ground_truth.h), data/tf/phantom.tf;
+              shepp-composite, shepp-mip, shepp-average: the exact image of the analytic phantom
+                  (bench/sweep_tool truth, tests/support/ground_truth.h): exact emission-absorption
+                  through its piecewise-constant segments with data/tf/phantom.tf; the exact
+                  maximum along each ray; its chord integral over the ray's length (chapter 02's
+                  average), the last two through a grey window;
               ct-composite, ct-mip: a converged image (chapter 04, resp. 05 --jitter off, at a
                   0.05 mm step without early termination).
             Errors: RMSE, max abs error, PSNR over RGB (bench/sweep_tool compare).
@@ -22,7 +24,8 @@ Parts (--only, comma-separated; all by default):
   ch06      chapter 06 against chapters 04 (composite) and 02 (MIP) on the benchmark scene, six
             views, steps 0.4785 and 1.0 mm, interleaved.
 
-Writes bench/sweep_results/sweep.csv (--csv to name it), one row per run, progress on stderr.
+Writes bench/sweep_results/sweep.csv (--csv to name it), one row per run, progress on stderr;
+--scenes picks scenes of the accuracy and ert parts.
 Charts: /usr/bin/python3 bench/sweep_plot.py  (docs/images/sweep_*.png).
 
     /usr/bin/python3 bench/sweep.py --build-dir build/release          # everything (~10 min)
@@ -153,16 +156,34 @@ class Sweep:
 def scenes(args):
     side = "128" if args.quick else "256"
     view = ["--width", side, "--height", side]
+    phantom = ["--volume", "shepp-logan:256", "--azimuth", "30", "--elevation", "20"] + view
+    # window: the grey window of max and average, the same for the chapters and the exact image.
     out = [dict(name="shepp-composite", spacing=PHANTOM_SPACING_MM, ray="composite", truth=True,
-                options=["--volume", "shepp-logan:256", "--tf", PHANTOM_TF, "--azimuth", "30", "--elevation", "20"] + view)]
+                options=phantom + ["--tf", PHANTOM_TF]),
+           dict(name="shepp-mip", spacing=PHANTOM_SPACING_MM, ray="max", truth=True, window="0,1", options=phantom),
+           dict(name="shepp-average", spacing=PHANTOM_SPACING_MM, ray="average", truth=True, window="0,0.4",
+                options=phantom)]
     if os.path.exists(CT):
         ct = ["--volume", CT, "--azimuth", "30", "--elevation", "15"] + view
         out += [dict(name="ct-composite", spacing=CT_SPACING_MM, ray="composite", truth=False,
                      options=ct + ["--tf", "ct-bone"]),
                 dict(name="ct-mip", spacing=CT_SPACING_MM, ray="max", truth=False, options=ct)]
     else:
-        log("no CT at", CT, "(data/get_cranium.sh): the phantom scene only")
+        log("no CT at", CT, "(data/get_cranium.sh): the phantom scenes only")
+    if args.scenes:
+        wanted = args.scenes.split(",")
+        unknown = [name for name in wanted if name not in [scene["name"] for scene in out]]
+        if unknown:
+            sys.exit("sweep: unknown scene %s (expected %s)" % (", ".join(unknown), ", ".join(s["name"] for s in out)))
+        out = [scene for scene in out if scene["name"] in wanted]
     return out
+
+
+def window_options(scene, chapter):
+    """The scene's grey window in the chapter's words: chapter 07 calls it --grey."""
+    if "window" not in scene:
+        return []
+    return ["--grey" if chapter.startswith("07") else "--window", scene["window"]]
 
 
 # Methods: (name, chapter, options) per ray function.  Accuracy runs use --ert 0 unless the method
@@ -186,6 +207,11 @@ MIP_METHODS = [
     ("skipping + peak refined (ch06)", "06_making_it_fast", ["--ray", "max"]),
     ("GPU, llvmpipe (ch07)", "07_gpu_raycaster", ["--ray", "max"]),
 ]
+AVERAGE_METHODS = [   # chapter 02 alone has the average
+    ("nearest", "02_sampling", ["--ray", "average", "--interp", "nearest"]),
+    ("trilinear", "02_sampling", ["--ray", "average"]),
+]
+METHODS = {"composite": COMPOSITE_METHODS, "max": MIP_METHODS, "average": AVERAGE_METHODS}
 STEPS_FULL = [0.1, 0.2, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0, 2.8, 4.0]   # voxels (of the smallest spacing)
 STEPS_QUICK = [0.25, 0.5, 1.0, 2.0, 4.0]
 
@@ -202,7 +228,8 @@ def reference_for(sweep, scene):
         log("reference:", scene["name"], "exact (sweep_tool truth)")
         options = list(scene["options"])
         options[options.index("--volume") + 1] = "shepp-logan:2"   # the analytic phantom: any size
-        sweep.run([sweep.tool(), "truth", "--ray", scene["ray"]] + options + ["--out", path])
+        sweep.run([sweep.tool(), "truth", "--ray", scene["ray"]] + options + window_options(scene, "truth") +
+                  ["--out", path])
     else:
         step = "0.1" if sweep.args.quick else "0.05"
         log("reference:", scene["name"], "converged: step %s mm, no early termination" % step)
@@ -219,7 +246,7 @@ def accuracy_sweep(sweep):
     frames = 1 if sweep.args.quick else 3
     for scene in scenes(sweep.args):
         reference = reference_for(sweep, scene)
-        for name, chapter, options in (MIP_METHODS if scene["ray"] == "max" else COMPOSITE_METHODS):
+        for name, chapter, options in METHODS[scene["ray"]]:
             if not sweep.binary(chapter):
                 log("skip", name, "(no binary for %s)" % chapter)
                 continue
@@ -227,8 +254,8 @@ def accuracy_sweep(sweep):
                 step_mm = step_voxels * scene["spacing"]
                 out = os.path.join(sweep.args.work, "%s_%s_%g.exr" % (scene["name"], safe(name), step_voxels))
                 try:
-                    stats = sweep.render(chapter, scene["options"] + options + ["--step", "%.6g" % step_mm], out,
-                                         frames if step_voxels >= 0.35 else 1)
+                    stats = sweep.render(chapter, scene["options"] + window_options(scene, chapter) + options +
+                                         ["--step", "%.6g" % step_mm], out, frames if step_voxels >= 0.35 else 1)
                 except RuntimeError as e:
                     log("FAILED", name, str(e).splitlines()[0])
                     break
@@ -276,7 +303,7 @@ def vtk_accuracy(sweep, scene, steps, frames):
 def ert_sweep(sweep):
     frames = 2 if sweep.args.quick else 5
     for scene in scenes(sweep.args):
-        if scene["ray"] == "max":
+        if scene["ray"] != "composite":
             continue
         reference = reference_for(sweep, scene)
         unterminated = None
@@ -430,6 +457,8 @@ def main():
     parser.add_argument("--fresh", action="store_true", help="remake the references")
     parser.add_argument("--only", default="accuracy,ert,speedup,scaling,ch06",
                         help="comma-separated parts: accuracy, ert, speedup, scaling, ch06")
+    parser.add_argument("--scenes", default="", help="comma-separated scenes of the accuracy and ert parts "
+                        "(default: all): shepp-composite, shepp-mip, shepp-average, ct-composite, ct-mip")
     parser.add_argument("--no-vtk", action="store_true", help="leave out VTK's points")
     parser.add_argument("--vtk-peer", default=os.path.join(os.path.dirname(REPO), "shared", "tools", "vtk_peer",
                                                            "render.py"),

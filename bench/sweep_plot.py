@@ -3,9 +3,10 @@
 
     /usr/bin/python3 bench/sweep_plot.py [--csv bench/sweep_results/sweep.csv ...] [--out docs/images]
 
-With several CSVs, a part (accuracy, ert, speedup, scaling, ch06) that a later file holds replaces
-that part of the earlier ones: a re-run of one part (`sweep.py --only speedup --csv NEW.csv`)
-charts beside the full run it updates.
+With several CSVs, the rows of a part (accuracy, ert, speedup, scaling, ch06) and scene that a
+later file holds replace those of the earlier ones: a re-run of one part (`sweep.py --only
+speedup --csv NEW.csv`) or of some scenes (`--only accuracy --scenes shepp-mip`) charts beside
+the full run it updates.
 
 Writes sweep_pareto.png (error against time, one curve per method, the Pareto front),
 sweep_convergence.png (error against step, with O(h) and O(h^2) drawn), sweep_ert.png (error and
@@ -27,6 +28,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE_TITLES = {"shepp-composite": "shepp-logan:256, composite (exact reference)",
+                "shepp-mip": "shepp-logan:256, MIP, window 0..1 (exact reference)",
+                "shepp-average": "shepp-logan:256, average, window 0..0.4 (exact chord integrals)",
                 "ct-composite": "CT, ct-bone composite (converged reference)",
                 "ct-mip": "CT, MIP (converged reference)"}
 
@@ -48,6 +51,16 @@ def style(method):
     if method.startswith("VTK"):
         return dict(fmt="x--", color="black" if "CPU" in method else "dimgrey", label=method + " (own converged ref.)")
     return dict(fmt="o-", color=None, label=method)
+
+
+def panels(count, height):
+    """A grid of up to three charts a row, the unused ones hidden."""
+    columns = min(3, count)
+    rows = (count + columns - 1) // columns
+    fig, axes = plt.subplots(rows, columns, figsize=(6.2 * columns, height * rows), squeeze=False)
+    for ax in axes.flat[count:]:
+        ax.set_visible(False)
+    return fig, list(axes.flat[:count])
 
 
 def pareto(points):
@@ -72,8 +85,8 @@ def plot_pareto(rows, out):
     scenes = accuracy_rows(rows)
     if not scenes:
         return None
-    fig, axes = plt.subplots(1, len(scenes), figsize=(6.2 * len(scenes), 5.2), squeeze=False)
-    for ax, (scene, methods) in zip(axes[0], scenes.items()):
+    fig, axes = panels(len(scenes), 5.2)
+    for ax, (scene, methods) in zip(axes, scenes.items()):
         everything = []
         for method, rs in methods.items():
             rs = sorted(rs, key=lambda r: number(r, "step_voxels"))
@@ -105,8 +118,8 @@ def plot_convergence(rows, out):
     scenes = accuracy_rows(rows)
     if not scenes:
         return None
-    fig, axes = plt.subplots(1, len(scenes), figsize=(6.2 * len(scenes), 5.2), squeeze=False)
-    for ax, (scene, methods) in zip(axes[0], scenes.items()):
+    fig, axes = panels(len(scenes), 5.2)
+    for ax, (scene, methods) in zip(axes, scenes.items()):
         anchor = None
         for method, rs in methods.items():
             rs = sorted(rs, key=lambda r: number(r, "step_voxels"))
@@ -294,8 +307,8 @@ def main():
         new_rows = read(path)
         if not new_rows or "part" not in new_rows[0]:
             sys.exit("sweep_plot: %s: no rows with a 'part' column (not a bench/sweep.py CSV)" % path)
-        replaced = {r["part"] for r in new_rows}   # a later file's parts replace the earlier files'
-        rows = [r for r in rows if r["part"] not in replaced] + new_rows
+        replaced = {(r["part"], r.get("scene")) for r in new_rows}   # a later file's part and scene replace
+        rows = [r for r in rows if (r["part"], r.get("scene")) not in replaced] + new_rows
     os.makedirs(args.out, exist_ok=True)
     for plot in [plot_pareto, plot_convergence, plot_ert, plot_speedup, plot_scaling, plot_ch06]:
         path = plot(rows, args.out)
