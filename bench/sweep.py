@@ -93,6 +93,10 @@ class Sweep:
         command = [self.binary(chapter)] + options + ["--out", out]
         if frames > 0:
             command += ["--frames", str(frames)]
+        return self.last_json_line(command)
+
+    def last_json_line(self, command):
+        """Runs command; the last line of its output that is a JSON object, as a dict ({} if none)."""
         stats = {}
         for line in self.run(command).splitlines():
             if line.startswith("{"):
@@ -122,11 +126,7 @@ class Sweep:
         command = [self.args.vtk_python, self.args.vtk_peer, "--input", self.args.vtk_volume, "--mapper", mapper,
                    "--mode", mode, "--sample-distance", step, "--warmup", "1", "--frames", str(max(frames, 1)),
                    "--out", out] + picked
-        stats = {}
-        for line in self.run(command).splitlines():
-            if line.startswith("{"):
-                stats = json.loads(line)
-        return stats
+        return self.last_json_line(command)
 
     def compare(self, image, reference):
         return json.loads(self.run([self.tool(), "compare", image, reference]).strip().splitlines()[-1])
