@@ -7,8 +7,11 @@ target_link_libraries(test_support PUBLIC common)
 
 include(GoogleTest)
 # vr_add_gtest(NAME LABEL label SOURCES a.cpp ... [LIBS lib ...])
+# STABILITY: a gtest filter ("Suite.Test:Suite.*") of this executable's tests that are stability
+# cases as well (each shows a naive method failing where the project's holds): they get the label
+# stability beside LABEL, so that ctest -L stability runs every pitfall, the GL path's included.
 function(vr_add_gtest name)
-  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "STABILITY" "LABEL;SOURCES;LIBS" ${ARGN})   # LABEL: one or more
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE test_support common GTest::gtest_main ${ARG_LIBS})
   target_compile_definitions(${name} PRIVATE
@@ -17,7 +20,29 @@ function(vr_add_gtest name)
     VR_BINARY_DIR="${CMAKE_BINARY_DIR}")
   # NO_PRETTY_VALUES: a parameterised test is named by its own name (Stability.FixHolds/SlabEdgeCases),
   # without gtest's "# GetParam() = ..." appended, which would put heap addresses into test names.
-  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABEL}" DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+  # The labels are set by a script of our own that ctest reads after the discovered tests: passed
+  # through gtest_discover_tests' PROPERTIES, a list of labels ("unit;ch04") kept only its first.
+  set(filter_stability "-*")
+  set(filter_rest "*")
+  set(labels_stability "${ARG_LABEL}")
+  if(ARG_STABILITY)
+    set(filter_stability "${ARG_STABILITY}")
+    set(filter_rest "-${ARG_STABILITY}")
+    list(APPEND labels_stability stability)
+  endif()
+  gtest_discover_tests(${name} TEST_FILTER "${filter_stability}" TEST_LIST ${name}_stability_tests
+    DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+  gtest_discover_tests(${name} TEST_FILTER "${filter_rest}" TEST_LIST ${name}_other_tests
+    DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+  set(labels_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+  file(WRITE "${labels_script}"
+    "if(${name}_stability_tests)\n"
+    "  set_tests_properties(\${${name}_stability_tests} PROPERTIES LABELS \"${labels_stability}\")\n"
+    "endif()\n"
+    "if(${name}_other_tests)\n"
+    "  set_tests_properties(\${${name}_other_tests} PROPERTIES LABELS \"${ARG_LABEL}\")\n"
+    "endif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_script}")
 endfunction()
 
 vr_add_gtest(test_volume_file LABEL unit SOURCES test_volume_file.cpp LIBS ZLIB::ZLIB)
