@@ -1,9 +1,27 @@
 # Chapter 07 (docs/07_gpu_raycaster.md): the GL conventions one by one, and the GPU images against
 # the CPU chapters'.  Label gl: every test here needs an OSMesa (llvmpipe) context and fails, never
 # skips, without one.
-vr_add_gtest(test_gl_textures LABEL gl SOURCES test_gl_textures.cpp LIBS ch07_gl)
+# The GL path's stability cases (ctest -L stability; docs/05, "The stability suite"): each test
+# measures the naive way failing and the chapter's way holding, in one test.
+set(gl_texture_pitfalls
+  GlTest.IntegerTextureWithLinearFilterIsIncompleteAndSamplesBlack
+  GlTest.HalfFloatTextureRoundsHounsfieldUnitsAndR16KeepsThem
+  GlTest.UnpackAlignmentOneKeepsOddRowsInPlace
+  GlTest.TexelCentresGiveTheCpuSamplersValues
+  GlTest.TransferTextureInterpolatesLikeTheTable
+  GlTest.OverTheSizeLimitIsAnErrorUnlessDownsampled)
+list(JOIN gl_texture_pitfalls ":" gl_texture_pitfalls)
+vr_add_gtest(test_gl_textures LABEL gl STABILITY "${gl_texture_pitfalls}" SOURCES test_gl_textures.cpp LIBS ch07_gl)
 
-vr_add_gtest(test_gl_raycaster LABEL gl SOURCES test_gl_raycaster.cpp)
+set(gl_raycaster_pitfalls
+  Ch07.NaiveTexelCentresFailTheBound
+  Ch07.NaiveJitterAndShadingFailTheBound
+  Ch07.JitterTurnsWoodGrainIntoNoise
+  Ch07.PreIntegrationHoldsABoxTransferFunctionAtABigStep
+  Ch07.AVolumeOverTheTextureLimitIsDownsampledWithAMessage
+  Ch07.AnUnexpectedRendererIsAnError)
+list(JOIN gl_raycaster_pitfalls ":" gl_raycaster_pitfalls)
+vr_add_gtest(test_gl_raycaster LABEL gl STABILITY "${gl_raycaster_pitfalls}" SOURCES test_gl_raycaster.cpp)
 target_compile_definitions(test_gl_raycaster PRIVATE
   CH07_PROGRAM="$<TARGET_FILE:ch07_gpu_raycaster>"
   CH02_PROGRAM="$<TARGET_FILE:ch02_sampling>"

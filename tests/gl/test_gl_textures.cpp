@@ -1,11 +1,13 @@
 // Chapter 07's GL conventions one by one, on a headless OSMesa context (docs/07_gpu_raycaster.md).
 //
 // Each test shows the naive way failing and the chapter's way holding: an integer texture with
-// GL_LINEAR is incomplete and samples black; odd rows need GL_UNPACK_ALIGNMENT 1; voxel position p
-// is read at (p + 0.5) / dims; the 1D transfer texture interpolates like TransferTable::lookup; a
-// texture over GL_MAX_3D_TEXTURE_SIZE is an error unless downsampled.  The filtering-precision
-// test measures the premise of the CPU-vs-GPU tolerances (tests/gl/test_gl_raycaster.cpp): on
-// llvmpipe R8 filters with 8-bit weights, R16 and R32F with float weights (accuracy.md s. 7).
+// GL_LINEAR is incomplete and samples black; half floats round CT values; odd rows need
+// GL_UNPACK_ALIGNMENT 1; voxel position p is read at (p + 0.5) / dims; the 1D transfer texture
+// interpolates like TransferTable::lookup; a texture over GL_MAX_3D_TEXTURE_SIZE is an error
+// unless downsampled.  Those are stability cases too (ctest -L stability; tests/gl/CMakeLists.txt).
+// The filtering-precision test measures the premise of the CPU-vs-GPU tolerances
+// (tests/gl/test_gl_raycaster.cpp): on llvmpipe R8 filters with 8-bit weights, R16 and R32F with
+// float weights (accuracy.md s. 7).
 //
 // No test skips: a machine without an OSMesa context fails here, with the reason.
 #include <array>
@@ -128,6 +130,42 @@ void main() { result = vec4(texture(volume_texture, texelFetch(positions, int(gl
     EXPECT_NEAR(probe(kProbeFloat, at_centre)[0].r * 65535.0f, 1000.0f, 1e-3f);
     const GLuint textures[] = {r16ui_linear, r16ui_nearest, r16_linear};
     glDeleteTextures(3, textures);
+}
+
+// Half floats (pitfalls.md 4): GL_R16F keeps 11 significant bits, so the CT's Hounsfield units
+// come back rounded, to 0.5 HU from 512 to 1024 HU, 1 HU from 1024 and 2 from 2048; the chapter's
+// normalised GL_R16 (value = t * value_scale + value_offset) gives every int16 value back, to
+// float rounding.  All 4096 values of the CT's range, -1024 ... 3071, read at their texel centres.
+TEST_F(GlTest, HalfFloatTextureRoundsHounsfieldUnitsAndR16KeepsThem) {
+    const glm::ivec3 dims(64, 64, 1);
+    Volume volume = make_volume("hu", dims, glm::dvec3(1.0), VoxelType::int16);
+    std::vector<float> hu_as_float(volume.voxel_count());
+    for (std::size_t n = 0; n < volume.voxel_count(); ++n) {
+        volume.voxels<std::int16_t>()[n] = std::int16_t(int(n) - 1024);
+        hu_as_float[n] = float(int(n) - 1024);
+    }
+    volume.update_value_range();
+    std::vector<glm::vec4> texel_centres;
+    for (int j = 0; j < dims.y; ++j)
+        for (int i = 0; i < dims.x; ++i) texel_centres.push_back(glm::vec4((i + 0.5f) / dims.x, (j + 0.5f) / dims.y, 0.5f, 0.0f));
+    auto worst_hu_error = [&](const std::vector<glm::vec4>& read, float scale, float offset) {
+        double worst = 0.0;
+        for (std::size_t n = 0; n < read.size(); ++n)
+            worst = std::max(worst, std::abs(double(read[n].r) * scale + offset - hu_as_float[n]));
+        return worst;
+    };
+    // Naive: the values as half floats (the driver converts the floats on upload).
+    const GLuint half = make_texture_3d(GL_R16F, dims, GL_RED, GL_FLOAT, hu_as_float.data(), GL_LINEAR);
+    const double error_half = worst_hu_error(probe(kProbeFloat, texel_centres), 1.0f, 0.0f);
+    glDeleteTextures(1, &half);
+    // The chapter's upload.
+    const VolumeTexture texture = upload_volume_texture(volume, TextureFormat::automatic);
+    EXPECT_STREQ(texture.format_name, "GL_R16");
+    const double error_r16 = worst_hu_error(probe(kProbeFloat, texel_centres), texture.value_scale, texture.value_offset);
+    glDeleteTextures(1, &texture.texture);
+    std::printf("largest error over -1024 ... 3071 HU: GL_R16F %.3g HU, GL_R16 %.3g HU\n", error_half, error_r16);
+    EXPECT_GE(error_half, 1.0) << "half floats should round the values above 2048 HU to even numbers";
+    EXPECT_LT(error_r16, 0.01) << "normalised 16-bit should give every value back";
 }
 
 // Odd widths (pitfalls.md 5): rows of 33 one-byte texels.  With the default GL_UNPACK_ALIGNMENT 4

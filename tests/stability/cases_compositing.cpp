@@ -1,6 +1,6 @@
 // Stability cases about compositing and shading: the order of "over", the early-termination
-// bound, zero gradients, the Shepp-Logan phantom's float sum below zero, and empty-space skipping
-// that forgets the voxels across a cell's faces.
+// bound, zero gradients, two gradient estimators, the Shepp-Logan phantom's float sum below zero,
+// and empty-space skipping that forgets the voxels across a cell's faces.
 #include <cmath>
 #include <random>
 #include <vector>
@@ -137,6 +137,45 @@ double zero_gradient_bad_pixels(bool fix) {
     return bad / (32.0 * 32.0);
 }
 
+// ---- comparing gradient estimators ------------------------------------------------------------------
+// pitfalls.md 12 asks to compare estimators.  The project's gradient is the central difference of
+// the trilinear field one voxel either side (common/shading.h, eq. 2), second order; the forward
+// difference to one voxel ahead, the naive one, is first order: on a curved surface of radius r
+// its normal leans by about h / (2 r).  The field is the distance from the centre of a 64^3 grid
+// of 1 mm voxels, so the true normal is radial; normals at 2000 random points on the sphere
+// r = 12 mm.  Error: the mean angle between estimated and true normal, degrees.
+double gradient_estimator_angle(bool fix) {
+    constexpr int n = 64;
+    Volume volume = make_volume("distance", {n, n, n}, {1.0, 1.0, 1.0}, VoxelType::float32);
+    const glm::dvec3 centre(31.3, 31.6, 31.1);   // off the grid's nodes
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) volume.voxels<float>()[volume.index(i, j, k)] = float(glm::length(glm::dvec3(i, j, k) - centre));
+    volume.update_value_range();
+    const VoxelGrid<float> grid(volume, volume.voxels<float>());
+    std::mt19937 rng(41u);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    double sum_deg = 0.0;
+    constexpr int points = 2000;
+    for (int m = 0; m < points; ++m) {
+        const glm::dvec3 normal = glm::normalize(glm::dvec3(gauss(rng), gauss(rng), gauss(rng)));
+        const glm::vec3 p = glm::vec3(centre + 12.0 * normal);
+        glm::vec3 g;
+        if (fix) {
+            g = gradient_per_mm(grid, p, Interpolation::linear, glm::vec3(1.0f));
+        } else {
+            for (int axis = 0; axis < 3; ++axis) {
+                glm::vec3 ahead = p;
+                ahead[axis] += 1.0f;
+                g[axis] = grid.linear(ahead) - grid.linear(p);
+            }
+        }
+        const double cosine = glm::dot(glm::dvec3(glm::normalize(g)), normal);
+        sum_deg += std::acos(std::min(1.0, cosine)) * 180.0 / M_PI;
+    }
+    return sum_deg / points;
+}
+
 // ---- the Shepp-Logan float flip ----------------------------------------------------------------
 // In the ventricles the phantom is 1 - 0.8 - 0.2 = 0, which float sums to -1.49e-8 (accuracy.md
 // section 2): a transfer function or a classification at 0 flips there.  The project sums in
@@ -218,6 +257,8 @@ std::vector<StabilityCase> compositing_cases() {
          1.0, early_termination_ratio},
         {"ZeroGradientShading", "fraction of pixels not finite in [0, 1], shaded box:24", 0.0,
          zero_gradient_bad_pixels},
+        {"GradientEstimators", "mean normal error, degrees, distance field on the sphere r = 12 mm", 0.5,
+         gradient_estimator_angle},
         {"SheppLoganFloatFlip", "grid nodes of a 48^3 Shepp-Logan below zero", 0.0, shepp_logan_negative_nodes},
         {"EmptySpaceSkippingBorder", "largest |skipping - every sample|, sparse bright voxels, 4^3 cells", 0.0,
          skipping_without_border_error},

@@ -1,5 +1,6 @@
 // Stability cases about geometry: the slab test's edge cases, marching far from the origin, an
-// odd-width volume, an anisotropic volume seen at an angle, the residual last step.
+// odd-width volume, an anisotropic volume seen at an angle, the residual last step, the eye inside
+// the box, the step in texture units.
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -232,6 +233,76 @@ double residual_step_error(bool fix) {
     return worst;
 }
 
+// ---- the eye inside the box ------------------------------------------------------------------------
+// pitfalls.md 10: with the eye inside the volume only what lies in front of it counts.  The slab
+// test gives an entry behind the eye (t_near < 0); the project clamps t_near to 0
+// (intersect_ray_box, common/ray_box.h), the naive start is that entry.  The integral of the
+// constant 1 along the ray is then the distance from the eye to the exit.
+// Error: the largest |integral - that distance| over 500 random eyes inside and directions, mm.
+double eye_inside_error(bool fix) {
+    const Volume volume = make_volume("box", {11, 7, 5}, {1.0, 1.3, 2.1}, VoxelType::uint8);
+    const glm::dvec3 hi = volume.bounds_max_mm();
+    const float step = 0.7f;
+    std::mt19937 rng(12u);
+    std::uniform_real_distribution<double> u(0.0, 1.0), v(-1.0, 1.0);
+    double worst = 0.0;
+    for (int n = 0; n < 500; ++n) {
+        const glm::dvec3 eye = glm::dvec3(0.05 + 0.9 * u(rng), 0.05 + 0.9 * u(rng), 0.05 + 0.9 * u(rng)) * hi;
+        const glm::dvec3 d = glm::normalize(glm::dvec3(v(rng), v(rng), v(rng)));
+        double t_enter = -INFINITY, t_exit = INFINITY;   // the slab test in double, no clamp
+        for (int a = 0; a < 3; ++a) {
+            double t0 = (0.0 - eye[a]) / d[a], t1 = (hi[a] - eye[a]) / d[a];
+            if (t0 > t1) std::swap(t0, t1);
+            t_enter = std::max(t_enter, t0);
+            t_exit = std::min(t_exit, t1);
+        }
+        double integral = 0.0;
+        if (fix) {
+            march(voxel_ray(volume, {eye, d}), step, [&](glm::vec3, float length) { integral += length; return true; });
+        } else {
+            integral = t_exit - t_enter;   // every step from the entry behind the eye to the exit
+        }
+        worst = std::max(worst, std::fabs(integral - t_exit));
+    }
+    return worst;
+}
+
+// ---- the step in texture units -------------------------------------------------------------------
+// pitfalls.md, "Step length in texture units": marching through the texture's [0, 1]^3 with one
+// step length samples each axis at its own rate in mm when the volume is not a cube.  A
+// homogeneous medium of 0.05 opacity per mm in 64 x 64 x 16 voxels of 1 mm, crossed along x, y, z
+// and a diagonal, each step's opacity corrected for step_mm = 0.5 mm (docs/03, eq. 3).  The
+// project steps in mm (voxel_ray's direction is voxels per mm); naive: 0.5 mm along x in texture
+// units (1/126 of the box), the same fraction of the box in every direction.
+// Error: the largest |alpha - (1 - 0.95^L)| over the four rays, L the chord in mm.
+double texture_unit_step_error(bool fix) {
+    const Volume volume = make_volume("flat", {64, 64, 16}, {1.0, 1.0, 1.0}, VoxelType::uint8);
+    const float step_mm = 0.5f;
+    const float alpha_per_step = 1.0f - std::pow(0.95f, step_mm);
+    const glm::dvec3 centre = 0.5 * volume.bounds_max_mm();
+    double worst = 0.0;
+    for (glm::dvec3 d : {glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1), glm::normalize(glm::dvec3(1, 1, 1))}) {
+        const VoxelRay ray = voxel_ray(volume, {centre - 200.0 * d, d});
+        float alpha = 0.0f;
+        auto composite = [&](float length, float step) {   // one step of `length`, opacity made for `step`
+            const float a = length == step ? alpha_per_step : 1.0f - std::pow(1.0f - alpha_per_step, length / step);
+            alpha += (1.0f - alpha) * a;
+        };
+        if (fix) {
+            march(ray, step_mm, [&](glm::vec3, float length) { composite(length, step_mm); return true; });
+        } else {
+            const glm::vec3 to_texture = 1.0f / glm::vec3(volume.dims - 1);        // voxel -> [0, 1]
+            const float chord_texture = glm::length(ray.length_mm * ray.direction_voxel * to_texture);
+            const float step_texture = step_mm * to_texture.x;                    // 0.5 mm along x
+            const int whole = int(chord_texture / step_texture);
+            for (int k = 0; k < whole; ++k) composite(step_texture, step_texture);
+            composite(chord_texture - whole * step_texture, step_texture);
+        }
+        worst = std::max(worst, std::fabs(alpha - (1.0 - std::pow(0.95, double(ray.length_mm)))));
+    }
+    return worst;
+}
+
 }  // namespace
 
 std::vector<StabilityCase> geometry_cases() {
@@ -244,5 +315,9 @@ std::vector<StabilityCase> geometry_cases() {
         {"AnisotropicSphereStaysRound", "fraction of wrong silhouette pixels, aniso-sphere:48 at 3 views",
          0.0, anisotropic_error},
         {"ResidualLastStep", "largest |integral of 1 - ray length|, mm", 1e-4, residual_step_error},
+        {"EyeInsideTheBox", "largest |integral of 1 - distance from the eye to the exit|, mm", 1e-4,
+         eye_inside_error},
+        {"StepInTextureUnits", "largest alpha error, homogeneous 64 x 64 x 16 voxels of 1 mm, along x, y, z, diagonal",
+         1e-4, texture_unit_step_error},
     };
 }

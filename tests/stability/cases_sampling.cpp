@@ -1,9 +1,14 @@
 // Stability cases about sampling along the ray: a thin feature at a coarse step, wood grain
-// without jitter, a sharp transfer function at a big step, opacity that changes with the step.
+// without jitter, jitter seeded from the clock, a sharp transfer function at a big step, opacity
+// that changes with the step.
+#include <chrono>
 #include <cmath>
+#include <random>
+#include <thread>
 #include <vector>
 
 #include "camera.h"
+#include "cli.h"
 #include "ground_truth.h"
 #include "jitter.h"
 #include "phantoms.h"
@@ -24,13 +29,15 @@ glm::dvec3 unit_of_voxel(glm::vec3 p) { return glm::dvec3(p) - 1.0; }   // phant
 // ---- a thin feature at a coarse step -------------------------------------------------------------
 // Shepp-Logan's ellipsoid 9 is 0.04 units (4 mm) thick in z (accuracy.md section 3): a sampled MIP
 // along z sees it only where a sample lands in it.  The project's default step is half the
-// smallest voxel spacing (0.39 mm for shepp-logan:256, pitfalls.md 14); the naive default is a
-// fixed budget of 128 steps along the box diagonal (2.7 mm here).
+// smallest voxel spacing (resolve_step_mm without --step: 0.39 mm for shepp-logan:256's grid,
+// pitfalls.md 14); the naive default is a fixed budget of 128 steps along the box diagonal
+// (2.7 mm here).
 // Error: the fraction of rays with a chord of at least 1 mm through it whose MIP misses it.
 double thin_feature_missed(bool fix) {
     const Volume box = phantom_box();
     const Ellipsoid& e9 = shepp_logan_ellipsoids()[8];
-    const float step = fix ? float(0.5 * 200.0 / 255.0) : float(200.0 * std::sqrt(3.0) / 128.0);
+    const Volume grid_256 = make_volume("shepp-logan:256's grid", {256, 256, 256}, glm::dvec3(200.0 / 255.0), VoxelType::uint8);
+    const float step = fix ? resolve_step_mm(CommonOptions{}, grid_256) : float(200.0 * std::sqrt(3.0) / 128.0);
     int rays = 0, missed = 0;
     for (int j = -20; j <= 20; ++j)
         for (int i = -20; i <= 20; ++i) {
@@ -90,6 +97,41 @@ double wood_grain_ring_energy(bool fix) {
             rings.add(x, y, error);
         }
     return rings.value();
+}
+
+// ---- jitter seeded from the clock -------------------------------------------------------------------
+// pitfalls.md 2: a jitter drawn from a random generator seeded by the time makes every run a
+// different picture, and no golden image can hold.  The project's offset is a hash of the pixel
+// (common/jitter.h).  The wood-grain shell above, rendered twice at 64 x 64; naive: each render's
+// offsets drawn from a std::mt19937 seeded by the steady clock's nanoseconds.
+// Error: the largest |alpha, first render - alpha, second render| over the pixels.
+double jitter_run_to_run_difference(bool fix) {
+    constexpr int side = 64;
+    const Volume box = phantom_box();
+    const Camera camera = orbit_camera(box.bounds_min_mm(), box.bounds_max_mm(), 0.0, 0.0, 10.0, side, side, 0.6);
+    auto render = [&]() {
+        std::mt19937 clock_seeded(unsigned(std::chrono::steady_clock::now().time_since_epoch().count()));
+        std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+        std::vector<float> alpha(std::size_t(side) * side);
+        for (int y = 0; y < side; ++y)
+            for (int x = 0; x < side; ++x) {
+                const float offset = fix ? pixel_jitter(x, y) : unit(clock_seeded);
+                double transmittance = 1.0;
+                march_with_offset(voxel_ray(box, camera.ray_through_pixel(x, y)), 3.0f, offset, [&](glm::vec3 p, float length) {
+                    const double r = glm::length(unit_of_voxel(p)) * kPhantomMmPerUnit;
+                    if (r >= 60.0 && r <= 64.0) transmittance *= std::exp(-0.1 * length);
+                    return true;
+                });
+                alpha[std::size_t(y) * side + x] = float(1.0 - transmittance);
+            }
+        return alpha;
+    };
+    const std::vector<float> first = render();
+    std::this_thread::sleep_for(std::chrono::microseconds(10));   // the clock moves on, as between runs
+    const std::vector<float> second = render();
+    double worst = 0.0;
+    for (std::size_t n = 0; n < first.size(); ++n) worst = std::max(worst, double(std::fabs(first[n] - second[n])));
+    return worst;
 }
 
 // ---- a sharp transfer function at a big step --------------------------------------------------------
@@ -173,6 +215,8 @@ std::vector<StabilityCase> sampling_cases() {
          0.0, thin_feature_missed},
         {"WoodGrainWithoutJitter", "ring energy: RMS of annulus-mean alpha error, shell at a 3 mm step", 0.02,
          wood_grain_ring_energy},
+        {"JitterSeededFromTheClock", "largest |alpha, run 1 - alpha, run 2|, jittered shell at a 3 mm step", 0.0,
+         jitter_run_to_run_difference},
         {"SharpTransferFunctionBigStep", "largest alpha error over 16 grid offsets, 11 mm shell, 16 mm step",
          0.01, sharp_tf_error},
         {"OpacityAgainstStep", "|alpha at 0.25 mm - alpha at 2 mm|, 50 mm homogeneous slab", 1e-4,
