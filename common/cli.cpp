@@ -74,8 +74,12 @@ void add_common_options(CLI::App& app, CommonOptions& options, const std::string
                    "camera distance as a multiple of the fitting distance (< 1 moves in; "
                    "small values put the camera inside the volume)")
         ->check(number_in(0.001, 100.0))->capture_default_str();
-    app.add_option("--step", options.step_mm, "ray step, mm (default: half the smallest voxel spacing)")
+    CLI::Option* step = app.add_option("--step", options.step_mm, "ray step, mm (default: from --quality)")
         ->check(positive_number);
+    app.add_option("--quality", options.quality,
+                   "without --step, the step as a share of the smallest voxel spacing: "
+                   "draft 1, standard 1/2, fine 1/4")
+        ->check(CLI::IsMember({"draft", "standard", "fine"}))->excludes(step)->capture_default_str();
     app.add_option("--threads", options.threads, "worker threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
     app.add_option("--frames", options.frames,
@@ -103,7 +107,8 @@ int run_chapter(CLI::App& app, int argc, char** argv, const std::function<int()>
 
 float resolve_step_mm(const CommonOptions& options, const Volume& volume) {
     const double smallest_spacing_mm = std::min({volume.spacing_mm.x, volume.spacing_mm.y, volume.spacing_mm.z});
-    const double step_mm = options.step_mm > 0.0 ? options.step_mm : 0.5 * smallest_spacing_mm;
+    const double share = options.quality == "draft" ? 1.0 : options.quality == "fine" ? 0.25 : 0.5;
+    const double step_mm = options.step_mm > 0.0 ? options.step_mm : share * smallest_spacing_mm;
     auto g = [](const char* format, double value) {   // one number as text
         char text[32];
         std::snprintf(text, sizeof text, format, value);

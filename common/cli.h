@@ -21,7 +21,9 @@ struct CommonOptions {
     double elevation_deg = 0.0;  // camera lift towards +z, degrees
     double fov_deg = 30.0;       // vertical field of view, degrees
     double distance_scale = 1.0; // camera distance as a multiple of R / sin(fov/2); < 1 moves in
-    double step_mm = 0.0;        // ray step, world units (mm); 0: half the smallest spacing
+    double step_mm = 0.0;        // ray step, world units (mm); 0: from `quality`
+    std::string quality = "standard";   // without --step: draft, standard or fine, a step of 1, 1/2
+                                        // or 1/4 of the smallest voxel spacing (pitfalls.md 14)
     int threads = 0;             // worker threads; 0: all cores
     int frames = 0;              // > 0: time this many frames, print one JSON line
 };
@@ -45,7 +47,8 @@ int run_chapter(CLI::App& app, int argc, char** argv, const std::function<int()>
 // and their positions need k + 1/2 exact in float (2^23 and up are not).  A finer --step is an error, not a wrap-around.
 constexpr int kMaxSamplesPerRay = 1 << 22;
 
-// The step actually used: --step, or half the smallest voxel spacing of `volume`.  Throws (naming
+// The step actually used: --step, or by --quality a whole, half (the default) or quarter of the
+// smallest voxel spacing of `volume`.  Throws (naming
 // --step) when it is no float number above 0, or when a ray across the volume's box would take
 // more than kMaxSamplesPerRay samples.
 float resolve_step_mm(const CommonOptions& options, const Volume& volume);

@@ -428,6 +428,39 @@ TEST(Ch02Threads, ImageIsBitIdenticalForAnyThreadCount) {
     }
 }
 
+// ---- named quality levels (pitfalls.md 14) ---------------------------------------------------------
+// Without --step, --quality draft, standard (the default) and fine take a step of 1, 1/2 and 1/4
+// of the smallest voxel spacing: the images of those steps given in mm, bit for bit.
+// aniso-sphere:33's smallest spacing is x's, 200/32 = 6.25 mm (its z spacing is larger).
+TEST(Ch02Step, QualityLevelsAreSharesOfTheSmallestSpacing) {
+    const std::vector<std::string> view = {"--volume", "aniso-sphere:33", "--width", "48", "--height", "40",
+                                           "--azimuth", "30", "--elevation", "20", "--ray", "average", "--window", "0,1"};
+    auto same = [](const Image& a, const Image& b) {
+        return a.rgba.size() == b.rgba.size() &&
+               std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(glm::vec4)) == 0;
+    };
+    const Image by_default = render_exr(kProgram, view, "quality_default");
+    EXPECT_TRUE(same(by_default, render_exr(kProgram, with(view, {"--quality", "standard"}), "quality_standard")));
+    EXPECT_TRUE(same(by_default, render_exr(kProgram, with(view, {"--step", "3.125"}), "step_half")));
+    EXPECT_TRUE(same(render_exr(kProgram, with(view, {"--quality", "draft"}), "quality_draft"),
+                     render_exr(kProgram, with(view, {"--step", "6.25"}), "step_whole")));
+    const Image fine = render_exr(kProgram, with(view, {"--quality", "fine"}), "quality_fine");
+    EXPECT_TRUE(same(fine, render_exr(kProgram, with(view, {"--step", "1.5625"}), "step_quarter")));
+    EXPECT_FALSE(same(fine, by_default)) << "a finer step should change the picture";
+}
+
+TEST(Ch02Errors, QualityWithStepOrUnknownIsOneLineAndWritesNoImage) {
+    const std::string out = test_output_path("bad_quality.png");
+    for (const std::vector<std::string>& bad : {std::vector<std::string>{"--quality", "fine", "--step", "1"},
+                                                std::vector<std::string>{"--quality", "best"}}) {
+        const ProgramResult result = run_program(kProgram, with({"--volume", "sphere:8", "--out", out}, bad));
+        EXPECT_NE(result.exit_code, 0);
+        EXPECT_NE(result.output.find("--quality"), std::string::npos) << result.output;
+        EXPECT_EQ(std::count(result.output.begin(), result.output.end(), '\n'), 1) << result.output;
+        EXPECT_FALSE(std::filesystem::exists(out));
+    }
+}
+
 // ---- bad options ---------------------------------------------------------------------------------
 TEST(Ch02Errors, BadWindowIsOneLineAndWritesNoImage) {
     const std::string out = test_output_path("bad_window.png");
