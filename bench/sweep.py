@@ -18,14 +18,14 @@ Parts (--only, comma-separated; all by default):
             over its 8-bit picture; --no-vtk leaves them out.
   ert       error and time against the early-termination threshold, at the default step.
   speedup   each acceleration switched on one after the other, one thread, then two (3 interleaved
-            rounds, the median of their medians).
+            rounds, the median of their medians): the CPU chapters, and chapter 07 on llvmpipe.
   scaling   time against image side (128 .. 1024) and against volume side (sphere:64 .. 512);
             VTK's CPU mapper against image side too, when it runs.
   ch06      chapter 06 against chapters 04 (composite) and 02 (MIP) on the benchmark scene, six
             views, steps 0.4785 and 1.0 mm, interleaved.
 
 Writes bench/sweep_results/sweep.csv (--csv to name it), one row per run, progress on stderr;
---scenes picks scenes of the accuracy and ert parts.
+--scenes picks scenes of the accuracy, ert and speedup parts.
 Charts: /usr/bin/python3 bench/sweep_plot.py  (docs/images/sweep_*.png).
 
     /usr/bin/python3 bench/sweep.py --build-dir build/release          # everything (~10 min)
@@ -153,6 +153,12 @@ class Sweep:
 
 
 # ---- scenes and methods ---------------------------------------------------------------------------
+# The names --scenes knows: the accuracy and ert parts' scenes, and the speedup part's (the benchmark
+# scene's two ray functions, the CPU chapters and chapter 07).
+ACCURACY_SCENES = ["shepp-composite", "shepp-mip", "shepp-average", "ct-composite", "ct-mip"]
+SPEEDUP_SCENES = ["ct-composite", "ct-max", "ct-composite-gpu", "ct-max-gpu"]
+
+
 def scenes(args):
     side = "128" if args.quick else "256"
     view = ["--width", side, "--height", side]
@@ -172,9 +178,6 @@ def scenes(args):
         log("no CT at", CT, "(data/get_cranium.sh): the phantom scenes only")
     if args.scenes:
         wanted = args.scenes.split(",")
-        unknown = [name for name in wanted if name not in [scene["name"] for scene in out]]
-        if unknown:
-            sys.exit("sweep: unknown scene %s (expected %s)" % (", ".join(unknown), ", ".join(s["name"] for s in out)))
         out = [scene for scene in out if scene["name"] in wanted]
     return out
 
@@ -361,7 +364,23 @@ def speedup_sweep(sweep):
             ("+ four samples at a time (ch06 --refine-peak off)", "06_making_it_fast", ["--ray", "max", "--refine-peak", "off"]),
         ],
     }
+    # Chapter 07 on llvmpipe, its own rows (its --threads are llvmpipe's: LP_NUM_THREADS).
+    gpu = "07_gpu_raycaster"
+    runs["composite-gpu"] = [
+        ("every sample (ch07 --skip off --ray-bounds off --ert 0)", gpu, ["--skip", "off", "--ray-bounds", "off", "--ert", "0"]),
+        ("+ early termination (ch07 --skip off --ray-bounds off)", gpu, ["--skip", "off", "--ray-bounds", "off"]),
+        ("+ macro cells (ch07 --ray-bounds off)", gpu, ["--ray-bounds", "off"]),
+        ("+ ray bounds (ch07)", gpu, []),
+    ]
+    runs["max-gpu"] = [
+        ("every sample (ch07 --ray max --skip off --ray-bounds off)", gpu, ["--ray", "max", "--skip", "off", "--ray-bounds", "off"]),
+        ("+ macro cells (ch07 --ray max --ray-bounds off)", gpu, ["--ray", "max", "--ray-bounds", "off"]),
+        ("+ ray bounds (ch07 --ray max)", gpu, ["--ray", "max"]),
+    ]
+    wanted = sweep.args.scenes.split(",") if sweep.args.scenes else SPEEDUP_SCENES
     for ray, steps in runs.items():
+        if "ct-" + ray not in wanted:
+            continue
         for threads in ["1", "2"]:
             steps_built = [(name, chapter, options) for name, chapter, options in steps if sweep.binary(chapter)]
             times = {name: [] for name, _, _ in steps_built}
@@ -458,7 +477,8 @@ def main():
     parser.add_argument("--only", default="accuracy,ert,speedup,scaling,ch06",
                         help="comma-separated parts: accuracy, ert, speedup, scaling, ch06")
     parser.add_argument("--scenes", default="", help="comma-separated scenes of the accuracy and ert parts "
-                        "(default: all): shepp-composite, shepp-mip, shepp-average, ct-composite, ct-mip")
+                        "(default: all): shepp-composite, shepp-mip, shepp-average, ct-composite, ct-mip; "
+                        "and of the speedup part: ct-composite, ct-max, ct-composite-gpu, ct-max-gpu")
     parser.add_argument("--no-vtk", action="store_true", help="leave out VTK's points")
     parser.add_argument("--vtk-peer", default=os.path.join(os.path.dirname(REPO), "shared", "tools", "vtk_peer",
                                                            "render.py"),
@@ -467,6 +487,9 @@ def main():
     parser.add_argument("--vtk-volume", default=os.path.join(REPO, "build", "bench-data", "cranium.nrrd"),
                         help="VTK's copy of the CT; made by the peer's get_cranium.sh when missing")
     args = parser.parse_args()
+    unknown = [name for name in args.scenes.split(",") if name and name not in ACCURACY_SCENES + SPEEDUP_SCENES]
+    if unknown:
+        parser.error("unknown scene %s (expected %s)" % (", ".join(unknown), ", ".join(dict.fromkeys(ACCURACY_SCENES + SPEEDUP_SCENES))))
     args.build_dir = os.path.abspath(args.build_dir)
     sweep = Sweep(args)
     with open("/proc/loadavg") as f:

@@ -20,6 +20,7 @@ import argparse
 import csv
 import math
 import os
+import re
 import sys
 
 import matplotlib
@@ -194,28 +195,37 @@ def plot_speedup(rows, out):
             data.setdefault(r["scene"], []).append(r)
     if not data:
         return None
-    fig, axes = plt.subplots(len(data), 1, figsize=(9, 2.6 * len(data) + 0.6), squeeze=False)
+    heights = [len({r["method"] for r in rs}) + 2 for rs in data.values()]   # a panel's height by its rows
+    fig, axes = plt.subplots(len(data), 1, figsize=(9, 0.26 * sum(heights) + 0.6), squeeze=False,
+                             gridspec_kw={"height_ratios": heights})
+    titles = {"ct-composite": "the CPU chapters, composite (ct-bone)", "ct-max": "the CPU chapters, MIP",
+              "ct-composite-gpu": "chapter 07 on llvmpipe, composite (ct-bone)", "ct-max-gpu": "chapter 07 on llvmpipe, MIP"}
     for ax, (scene, rs) in zip(axes[:, 0], data.items()):
         methods = []
         for r in rs:
             if r["method"] not in methods:
                 methods.append(r["method"])
+        # Both thread counts over the first row at one thread: the second bar of a row adds the
+        # second core to the row's accelerations.
+        def times_at(threads):
+            return {r["method"]: number(r, "median_ms") for r in rs if r.get("threads") in (threads, threads + ".0")}
+        base = times_at("1").get(methods[0])
+        if not base:
+            continue
         for offset, threads in [(-0.2, "1"), (0.2, "2")]:
-            times = {r["method"]: number(r, "median_ms") for r in rs if r.get("threads") in (threads, threads + ".0")}
-            base = times.get(methods[0])
-            if not base:
-                continue
+            times = times_at(threads)
             ys = [i + offset for i in range(len(methods)) if methods[i] in times]
             xs = [base / times[m] for m in methods if m in times]
             ax.barh(ys, xs, height=0.38, label="%s thread%s" % (threads, "s" if threads != "1" else ""))
             for y, x in zip(ys, xs):
                 ax.text(x, y, " %.1f×" % x, va="center", fontsize=8)
         ax.set_yticks(range(len(methods)))
-        ax.set_yticklabels(methods, fontsize=8)
+        # The acceleration's name; each row's options are in docs/speed_vs_accuracy.md's tables.
+        ax.set_yticklabels([re.sub(r" \(.*\)$", "", m) for m in methods], fontsize=8)
         ax.invert_yaxis()
-        ax.set_xlabel("speed-up over the first row, same thread count")
+        ax.set_xlabel("speed-up over the first row at one thread")
         ax.set_xlim(0, ax.get_xlim()[1] * 1.12)
-        ax.set_title("CT, 512×512, default step: " + scene, fontsize=10)
+        ax.set_title("CT, 512×512, default step: " + titles.get(scene, scene), fontsize=10)
         ax.grid(True, axis="x", alpha=0.25)
         ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
