@@ -330,6 +330,7 @@ def speedup_sweep(sweep):
     frames = 3 if sweep.args.quick else 5
     rounds = 1 if sweep.args.quick else 3
     if not os.path.exists(CT):
+        log("no CT at", CT, "(data/get_cranium.sh): no speedup part, it runs on the benchmark scene")
         return
     scene = ["--volume", CT, "--width", "512", "--height", "512"]
     runs = {
@@ -437,6 +438,7 @@ def chapter06_sweep(sweep):
     grey MIP against chapter 02, from the front and 5 more views, A B A B over the rounds, the
     median of the per-round medians."""
     if not os.path.exists(CT):
+        log("no CT at", CT, "(data/get_cranium.sh): no ch06 part, it runs on the benchmark scene")
         return
     rng = random.Random(6)
     views = [(0.0, 0.0)] + [(round(rng.uniform(-180, 180), 1), round(rng.uniform(-60, 60), 1)) for _ in range(5)]

@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
         // ---- the volume, the transfer function and the step ------------------------------------
         const Volume volume = open_volume(common.volume);
         const TransferFunction tf = load_transfer_function(resolve_tf(settings.tf, volume));
-        const float step_mm = resolve_step_mm(common, volume);   // --step, or half the smallest spacing
+        const float step_mm = resolve_step_mm(common, volume);   // --step, or by --quality a share of the smallest spacing
         // Tabulated over the volume's values for this step: opacity corrected (eq. 3), colour
         // premultiplied.  Samples never leave [value_min, value_max]: interpolation only averages.
         const TransferTable table(tf, step_mm, volume.value_min, volume.value_max, 4096, settings.opacity_correction);

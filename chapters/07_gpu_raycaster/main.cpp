@@ -325,7 +325,7 @@ int main(int argc, char** argv) {
         const Volume volume = open_volume(common.volume);
         const double smallest_spacing = std::min({volume.spacing_mm.x, volume.spacing_mm.y, volume.spacing_mm.z});
         Scene scene;
-        scene.step_mm = resolve_step_mm(common, volume);   // --step, or half the smallest spacing
+        scene.step_mm = resolve_step_mm(common, volume);   // --step, or by --quality a share of the smallest spacing
         scene.ert_epsilon = settings.ert_epsilon;
         scene.grey = resolve_grey_window(settings.grey, volume, "--grey");   // chapter 02's rule (common/grey_window.h)
         settings.tf = resolve_tf(settings.tf, volume);

@@ -1,8 +1,9 @@
 # Chapter 07 (docs/07_gpu_raycaster.md): the GL conventions one by one, and the GPU images against
 # the CPU chapters'.  Label gl: every test here needs an OSMesa (llvmpipe) context and fails, never
 # skips, without one.
-# The GL path's stability cases (ctest -L stability; docs/05, "The stability suite"): each test
-# measures the naive way failing and the chapter's way holding, in one test.
+# The GL path's stability cases (ctest -L stability; docs/05, "The stability suite"): most measure
+# the naive way failing and the chapter's way holding in one test; the size limit and the
+# renderer check show the failure the chapter turns into a message or an error.
 set(gl_texture_pitfalls
   GlTest.IntegerTextureWithLinearFilterIsIncompleteAndSamplesBlack
   GlTest.HalfFloatTextureRoundsHounsfieldUnitsAndR16KeepsThem

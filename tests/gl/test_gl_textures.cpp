@@ -132,10 +132,10 @@ void main() { result = vec4(texture(volume_texture, texelFetch(positions, int(gl
     glDeleteTextures(3, textures);
 }
 
-// Half floats (pitfalls.md 4): GL_R16F keeps 11 significant bits, so the CT's Hounsfield units
-// come back rounded, to 0.5 HU from 512 to 1024 HU, 1 HU from 1024 and 2 from 2048; the chapter's
-// normalised GL_R16 (value = t * value_scale + value_offset) gives every int16 value back, to
-// float rounding.  All 4096 values of the CT's range, -1024 ... 3071, read at their texel centres.
+// Half floats (pitfalls.md 4): GL_R16F keeps 11 significant bits, so from 2048 HU on only even
+// values exist and every odd one comes back 1 HU off (below 2048 whole numbers are exact; values
+// rescaled to [0, 1] first would lose more); the chapter's normalised GL_R16 (value = t *
+// value_scale + value_offset) gives every int16 value back, to float rounding.  All 4096 values of the CT's range, -1024 ... 3071, read at their texel centres.
 TEST_F(GlTest, HalfFloatTextureRoundsHounsfieldUnitsAndR16KeepsThem) {
     const glm::ivec3 dims(64, 64, 1);
     Volume volume = make_volume("hu", dims, glm::dvec3(1.0), VoxelType::int16);

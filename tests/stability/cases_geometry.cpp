@@ -13,6 +13,7 @@
 #include "ray_march.h"
 #include "sampler.h"
 #include "stability_cases.h"
+#include "transfer_function.h"
 
 namespace {
 
@@ -285,8 +286,7 @@ double texture_unit_step_error(bool fix) {
         const VoxelRay ray = voxel_ray(volume, {centre - 200.0 * d, d});
         float alpha = 0.0f;
         auto composite = [&](float length, float step) {   // one step of `length`, opacity made for `step`
-            const float a = length == step ? alpha_per_step : 1.0f - std::pow(1.0f - alpha_per_step, length / step);
-            alpha += (1.0f - alpha) * a;
+            alpha += (1.0f - alpha) * (length == step ? alpha_per_step : corrected_opacity(alpha_per_step, length, step));
         };
         if (fix) {
             march(ray, step_mm, [&](glm::vec3, float length) { composite(length, step_mm); return true; });

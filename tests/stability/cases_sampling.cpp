@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <random>
-#include <thread>
 #include <vector>
 
 #include "camera.h"
@@ -36,8 +35,8 @@ glm::dvec3 unit_of_voxel(glm::vec3 p) { return glm::dvec3(p) - 1.0; }   // phant
 double thin_feature_missed(bool fix) {
     const Volume box = phantom_box();
     const Ellipsoid& e9 = shepp_logan_ellipsoids()[8];
-    const Volume grid_256 = make_volume("shepp-logan:256's grid", {256, 256, 256}, glm::dvec3(200.0 / 255.0), VoxelType::uint8);
-    const float step = fix ? resolve_step_mm(CommonOptions{}, grid_256) : float(200.0 * std::sqrt(3.0) / 128.0);
+    const Volume spacing_256 = make_volume("shepp-logan:256's spacing", {2, 2, 2}, glm::dvec3(200.0 / 255.0), VoxelType::uint8);
+    const float step = fix ? resolve_step_mm(CommonOptions{}, spacing_256) : float(200.0 * std::sqrt(3.0) / 128.0);
     int rays = 0, missed = 0;
     for (int j = -20; j <= 20; ++j)
         for (int i = -20; i <= 20; ++i) {
@@ -66,14 +65,31 @@ double thin_feature_missed(bool fix) {
 // alpha error against the exact shell integral (chords of two spheres) averaged over each
 // one-pixel annulus about the image centre, RMS over the annuli (weighted by their pixels).
 // Rings survive the annulus average; noise averages out.
+struct Shell {
+    static constexpr double r_in = 60.0, r_out = 64.0, tau = 0.1;   // mm, mm, extinction per mm
+    static constexpr float step_mm = 3.0f;
+    Volume box = phantom_box();
+    // A narrow view from close by, so that the shell fills most of the image.
+    Camera camera(int side) const {
+        return orbit_camera(box.bounds_min_mm(), box.bounds_max_mm(), 0.0, 0.0, 10.0, side, side, 0.6);
+    }
+    // The shell's alpha along `ray`, its samples at fraction `offset` of each step.
+    double alpha(const Ray& ray, float offset) const {
+        double transmittance = 1.0;
+        march_with_offset(voxel_ray(box, ray), step_mm, offset, [&](glm::vec3 p, float length) {
+            const double r = glm::length(unit_of_voxel(p)) * kPhantomMmPerUnit;
+            if (r >= r_in && r <= r_out) transmittance *= std::exp(-tau * length);
+            return true;
+        });
+        return 1.0 - transmittance;
+    }
+};
+
 double wood_grain_ring_energy(bool fix) {
     constexpr int side = 128;
-    constexpr double r_in = 60.0, r_out = 64.0, tau = 0.1;   // mm, mm, extinction per mm
+    const Shell shell;
+    const Camera camera = shell.camera(side);
     const glm::dvec3 centre(100.0);
-    const Volume box = phantom_box();
-    // A narrow view from close by, so that the shell fills most of the image.
-    const Camera camera = orbit_camera(box.bounds_min_mm(), box.bounds_max_mm(), 0.0, 0.0, 10.0, side, side, 0.6);
-    const float step = 3.0f;
     auto chord = [&](const Ray& ray, double r) {   // length of the ray inside the sphere of radius r
         const glm::dvec3 to_centre = centre - ray.origin;
         const double along = glm::dot(to_centre, ray.direction);
@@ -84,16 +100,9 @@ double wood_grain_ring_energy(bool fix) {
     for (int y = 0; y < side; ++y)
         for (int x = 0; x < side; ++x) {
             const Ray ray = camera.ray_through_pixel(x, y);
-            if (!(chord(ray, r_in) > 0.0)) continue;   // through both walls of the shell only
-            const double shell_mm = chord(ray, r_out) - chord(ray, r_in);
-            double transmittance = 1.0;
-            const float offset = fix ? pixel_jitter(x, y) : 0.5f;
-            march_with_offset(voxel_ray(box, ray), step, offset, [&](glm::vec3 p, float length) {
-                const double r = glm::length(unit_of_voxel(p)) * kPhantomMmPerUnit;
-                if (r >= r_in && r <= r_out) transmittance *= std::exp(-tau * length);
-                return true;
-            });
-            const double error = (1.0 - transmittance) - (1.0 - std::exp(-tau * shell_mm));
+            if (!(chord(ray, Shell::r_in) > 0.0)) continue;   // through both walls of the shell only
+            const double shell_mm = chord(ray, Shell::r_out) - chord(ray, Shell::r_in);
+            const double error = shell.alpha(ray, fix ? pixel_jitter(x, y) : 0.5f) - (1.0 - std::exp(-Shell::tau * shell_mm));
             rings.add(x, y, error);
         }
     return rings.value();
@@ -103,34 +112,27 @@ double wood_grain_ring_energy(bool fix) {
 // pitfalls.md 2: a jitter drawn from a random generator seeded by the time makes every run a
 // different picture, and no golden image can hold.  The project's offset is a hash of the pixel
 // (common/jitter.h).  The wood-grain shell above, rendered twice at 64 x 64; naive: each render's
-// offsets drawn from a std::mt19937 seeded by the steady clock's nanoseconds.
+// offsets drawn from a std::mt19937 seeded by the steady clock's nanoseconds (a render takes about
+// a millisecond, so the two seeds differ).
 // Error: the largest |alpha, first render - alpha, second render| over the pixels.
 double jitter_run_to_run_difference(bool fix) {
     constexpr int side = 64;
-    const Volume box = phantom_box();
-    const Camera camera = orbit_camera(box.bounds_min_mm(), box.bounds_max_mm(), 0.0, 0.0, 10.0, side, side, 0.6);
+    const Shell shell;
+    const Camera camera = shell.camera(side);
     auto render = [&]() {
-        std::mt19937 clock_seeded(unsigned(std::chrono::steady_clock::now().time_since_epoch().count()));
+        std::mt19937 clock_seeded;
+        if (!fix) clock_seeded.seed(unsigned(std::chrono::steady_clock::now().time_since_epoch().count()));
         std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-        std::vector<float> alpha(std::size_t(side) * side);
+        std::vector<double> alpha;
         for (int y = 0; y < side; ++y)
-            for (int x = 0; x < side; ++x) {
-                const float offset = fix ? pixel_jitter(x, y) : unit(clock_seeded);
-                double transmittance = 1.0;
-                march_with_offset(voxel_ray(box, camera.ray_through_pixel(x, y)), 3.0f, offset, [&](glm::vec3 p, float length) {
-                    const double r = glm::length(unit_of_voxel(p)) * kPhantomMmPerUnit;
-                    if (r >= 60.0 && r <= 64.0) transmittance *= std::exp(-0.1 * length);
-                    return true;
-                });
-                alpha[std::size_t(y) * side + x] = float(1.0 - transmittance);
-            }
+            for (int x = 0; x < side; ++x)
+                alpha.push_back(shell.alpha(camera.ray_through_pixel(x, y), fix ? pixel_jitter(x, y) : unit(clock_seeded)));
         return alpha;
     };
-    const std::vector<float> first = render();
-    std::this_thread::sleep_for(std::chrono::microseconds(10));   // the clock moves on, as between runs
-    const std::vector<float> second = render();
+    const std::vector<double> first = render();
+    const std::vector<double> second = render();
     double worst = 0.0;
-    for (std::size_t n = 0; n < first.size(); ++n) worst = std::max(worst, double(std::fabs(first[n] - second[n])));
+    for (std::size_t n = 0; n < first.size(); ++n) worst = std::max(worst, std::fabs(first[n] - second[n]));
     return worst;
 }
 
